@@ -1,0 +1,135 @@
+# niw — top-level build. `make demo` and `make test` are the whole set-up on a fresh
+# Debian 12 machine: both first install any missing Debian packages (mk/deps.sh).
+VERSION := 0.1.0
+BUILD   := build
+PREFIX  ?= /usr/local
+# Where Pd looks for externals; pd-lib-builder's default on Linux.
+PDLIBDIR ?= $(PREFIX)/lib/pd-externals
+
+CXX      ?= g++
+CLANGXX  ?= clang++
+# The same architecture flags pd-lib-builder uses on amd64, for every translation unit
+# (mixing SIMD flags across units that share types breaks alignment). No -ffast-math:
+# bad input is caught with isnan/isinf.
+ARCH     := -march=core2 -mfpmath=sse -msse -msse2 -msse3
+WARN     := -Wall -Wextra -Wshadow
+OPT      ?= -O2 -g
+CXXSTD   := -std=c++20
+INCLUDES := -Idsp/include -Itests/support
+CXXFLAGS_ALL = $(CXXSTD) $(OPT) $(ARCH) $(WARN) -fPIC -fno-fast-math $(INCLUDES) -MMD -MP
+SAN      := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+
+CORE_SRC  := $(shell find dsp/src -name '*.cpp' | sort)
+CLI_SRC   := $(shell find cli -name '*.cpp' | sort)
+UNIT_SRC  := $(shell find tests/unit tests/support -name '*.cpp' | sort)
+BENCH_SRC := $(wildcard bench/*.cpp)
+FUZZ_SRC  := $(wildcard tests/fuzz/*.cpp)
+
+CORE_OBJ  := $(CORE_SRC:%.cpp=$(BUILD)/obj/%.o)
+CLI_OBJ   := $(CLI_SRC:%.cpp=$(BUILD)/obj/%.o)
+UNIT_OBJ  := $(UNIT_SRC:%.cpp=$(BUILD)/obj/%.o)
+ASAN_OBJ  := $(CORE_SRC:%.cpp=$(BUILD)/asan/%.o) $(UNIT_SRC:%.cpp=$(BUILD)/asan/%.o)
+CORE_LIB  := $(BUILD)/lib/libniwdsp.a
+NIW       := $(BUILD)/bin/niw
+BENCHES   := $(BENCH_SRC:bench/%.cpp=$(BUILD)/bench/%)
+FUZZERS   := $(FUZZ_SRC:tests/fuzz/%.cpp=$(BUILD)/fuzz/%)
+
+CORE_LIBS := $(shell pkg-config --libs sndfile fftw3 2>/dev/null) -lpthread
+CLI_LIBS  := $(shell pkg-config --libs simavr 2>/dev/null) -lelf $(CORE_LIBS)
+CLI_CFLAGS := $(shell pkg-config --cflags simavr 2>/dev/null)
+
+.PHONY: all core cli externals firmware test check demo bench install deken clean deps \
+        unit-tests fuzzers
+.DEFAULT_GOAL := all
+
+all: core cli externals firmware unit-tests
+
+deps:
+	@mk/deps.sh
+
+core: $(CORE_LIB)
+cli: $(NIW)
+
+$(BUILD)/obj/%.o: %.cpp
+	@mkdir -p $(@D)
+	$(CXX) $(CXXFLAGS_ALL) $(if $(filter cli/%,$<),$(CLI_CFLAGS)) -c $< -o $@
+
+$(BUILD)/asan/%.o: %.cpp
+	@mkdir -p $(@D)
+	$(CXX) $(CXXFLAGS_ALL) $(SAN) -DNIW_SANITIZED=1 -c $< -o $@
+
+$(CORE_LIB): $(CORE_OBJ)
+	@mkdir -p $(@D)
+	rm -f $@ && ar rcs $@ $^
+
+$(NIW): $(CLI_OBJ) $(CORE_LIB)
+	@mkdir -p $(@D)
+	$(CXX) $(ARCH) -o $@ $(CLI_OBJ) $(CORE_LIB) $(CLI_LIBS)
+
+# The externals: pd-lib-builder builds them and "installs" them into build/pd/niw,
+# the same layout a user gets, so tests run Pd with -path build/pd.
+externals: $(CORE_LIB)
+	$(MAKE) -C externals --no-print-directory NIW_CORE_LIB=$(CURDIR)/$(CORE_LIB) \
+	  CXX="$(CXX)" CFLAGS="$(WARN) $(OPT) $(ARCH) -fno-fast-math" \
+	  install objectsdir=$(CURDIR)/$(BUILD)/pd
+
+firmware:
+	$(MAKE) -C firmware --no-print-directory OUT=$(CURDIR)/$(BUILD)/firmware
+
+unit-tests: $(BUILD)/tests/unit_tests $(BUILD)/tests/unit_tests_asan
+
+$(BUILD)/tests/unit_tests: $(UNIT_OBJ) $(CORE_LIB)
+	@mkdir -p $(@D)
+	$(CXX) $(ARCH) -o $@ $(UNIT_OBJ) $(CORE_LIB) -lgtest -lgtest_main $(CORE_LIBS) -ldl
+
+$(BUILD)/tests/unit_tests_asan: $(ASAN_OBJ)
+	@mkdir -p $(@D)
+	$(CXX) $(ARCH) $(SAN) -o $@ $(ASAN_OBJ) -lgtest -lgtest_main $(CORE_LIBS) -ldl
+
+$(BUILD)/bench/%: bench/%.cpp $(CORE_LIB)
+	@mkdir -p $(@D)
+	$(CXX) $(CXXSTD) -O3 $(ARCH) $(INCLUDES) -o $@ $< $(CORE_LIB) -lbenchmark -lbenchmark_main $(CORE_LIBS)
+
+# libFuzzer targets, built with Debian's clang against the core sources.
+$(BUILD)/fuzz/%: tests/fuzz/%.cpp $(CORE_SRC)
+	@mkdir -p $(@D)
+	$(CLANGXX) $(CXXSTD) -O1 -g $(ARCH) $(INCLUDES) -fsanitize=fuzzer,address,undefined \
+	  -o $@ $< $(CORE_SRC) $(CORE_LIBS)
+
+fuzzers: $(FUZZERS)
+
+# `make test`: install what is missing, build, run every test, end with "N passed, N failed".
+test: deps
+	@$(MAKE) --no-print-directory all fuzzers
+	@tests/run
+
+# `make demo`: the shoes end to end, headless, on simulated walking.
+demo: deps
+	@$(MAKE) --no-print-directory all
+	@tests/demo/shoes-demo
+
+bench: deps
+	@$(MAKE) --no-print-directory $(BENCHES)
+	@for b in $(BENCHES); do $$b --benchmark_min_time=0.5 || exit 1; done
+
+install: all
+	$(MAKE) -C externals --no-print-directory NIW_CORE_LIB=$(CURDIR)/$(CORE_LIB) \
+	  CXX="$(CXX)" CFLAGS="$(WARN) $(OPT) $(ARCH) -fno-fast-math" \
+	  install DESTDIR=$(DESTDIR) objectsdir=$(PDLIBDIR)
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/niw/firmware
+	install -m 755 $(NIW) $(DESTDIR)$(PREFIX)/bin/niw
+	install -m 644 $(BUILD)/firmware/*.elf $(BUILD)/firmware/*.hex $(DESTDIR)$(PREFIX)/share/niw/firmware/
+
+# A deken package: a zip of the niw/ folder, named as deken expects.
+DEK := $(BUILD)/niw[v$(VERSION)](Linux-amd64-32).dek
+deken: externals
+	rm -f '$(DEK)' && cd $(BUILD)/pd && zip -qr '../$(notdir $(DEK))' niw
+	cd $(BUILD) && sha256sum '$(notdir $(DEK))' > '$(notdir $(DEK)).sha256'
+	@echo "deken package: $(DEK)"
+
+clean:
+	rm -rf $(BUILD)
+	$(MAKE) -C externals --no-print-directory clean >/dev/null 2>&1 || true
+	$(MAKE) -C firmware --no-print-directory clean OUT=$(CURDIR)/$(BUILD)/firmware >/dev/null 2>&1 || true
+
+-include $(shell find $(BUILD) -name '*.d' 2>/dev/null)

@@ -1,0 +1,68 @@
+#include "common.hpp"
+
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <limits.h>
+#include <unistd.h>
+
+namespace niw::cli {
+
+std::FILE* open_input(const std::string& path)
+{
+    if (path == "-") return stdin;
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) throw UsageError{"cannot open '" + path + "': " + std::strerror(errno)};
+    return f;
+}
+
+std::FILE* open_output(const std::string& path)
+{
+    if (path.empty() || path == "-") return stdout;
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    if (!f) throw UsageError{"cannot write '" + path + "': " + std::strerror(errno)};
+    return f;
+}
+
+void close_file(std::FILE* f)
+{
+    if (f && f != stdin && f != stdout) std::fclose(f);
+}
+
+double parse_number(std::string_view option, std::string_view text)
+{
+    double v = 0;
+    auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (ec != std::errc() || p != text.data() + text.size() || text.empty())
+        throw UsageError{std::string(option) + ": '" + std::string(text) + "' is not a number"};
+    return v;
+}
+
+long parse_integer(std::string_view option, std::string_view text)
+{
+    long v = 0;
+    auto [p, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+    if (ec != std::errc() || p != text.data() + text.size() || text.empty())
+        throw UsageError{std::string(option) + ": '" + std::string(text) + "' is not an integer"};
+    return v;
+}
+
+bool take_option(int argc, char** argv, int& i, std::string_view option, std::string& value)
+{
+    if (option != argv[i]) return false;
+    if (i + 1 >= argc) throw UsageError{std::string(option) + " needs a value"};
+    value = argv[++i];
+    return true;
+}
+
+std::string executable_dir()
+{
+    char buf[PATH_MAX];
+    ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+    if (n <= 0) return ".";
+    std::string s(buf, static_cast<size_t>(n));
+    auto slash = s.rfind('/');
+    return slash == std::string::npos ? "." : s.substr(0, slash);
+}
+
+}  // namespace niw::cli

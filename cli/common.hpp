@@ -1,0 +1,31 @@
+// Small helpers shared by the verbs: one-line errors, `-` as stdin/stdout, output files.
+#pragma once
+
+#include <cstdio>
+#include <string>
+#include <string_view>
+
+namespace niw::cli {
+
+// Thrown by a verb for bad input; main prints "niw VERB: MESSAGE" and exits 2.
+struct UsageError {
+    std::string message;
+};
+
+// Opens IN for reading ("-" is stdin); throws UsageError naming the file on failure.
+std::FILE* open_input(const std::string& path);
+// Opens OUT for writing ("" or "-" is stdout); throws UsageError on failure.
+std::FILE* open_output(const std::string& path);
+void close_file(std::FILE* f);
+
+// Parses a number or throws UsageError("OPTION: 'TEXT' is not a number").
+double parse_number(std::string_view option, std::string_view text);
+long parse_integer(std::string_view option, std::string_view text);
+
+// True when argv[i] is OPTION; then `value` takes argv[++i] (throws if missing).
+bool take_option(int argc, char** argv, int& i, std::string_view option, std::string& value);
+
+// Directory of the running executable (for files installed beside it).
+std::string executable_dir();
+
+}  // namespace niw::cli

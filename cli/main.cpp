@@ -1,0 +1,62 @@
+// niw: one program, git-style verbs (CONTRACTS.md section 4).
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+
+#include "common.hpp"
+#include "verbs.hpp"
+
+namespace {
+
+struct Verb {
+    const char* words;  // "fsr decode"
+    int (*run)(int, char**);
+    const char* summary;
+};
+
+const Verb kVerbs[] = {
+    {"fsr decode", niw::cli::fsr_decode, "shoe byte stream -> CSV t,ch0,ch1,ch2,ch3"},
+    {"sim shoe", niw::cli::sim_shoe, "run the shoe firmware in simavr, emit its bytes"},
+};
+
+void usage(std::FILE* out)
+{
+    std::fprintf(out, "usage: niw VERB [options]   (niw VERB --help for each)\n\nverbs:\n");
+    for (const Verb& v : kVerbs) std::fprintf(out, "  niw %-14s %s\n", v.words, v.summary);
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+    if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+        usage(stdout);
+        return argc < 2 ? 2 : 0;
+    }
+    for (const Verb& v : kVerbs) {
+        // A verb is one or two words; match them against argv[1] (and argv[2]).
+        std::string words = v.words;
+        auto space = words.find(' ');
+        std::string w1 = words.substr(0, space);
+        std::string w2 = space == std::string::npos ? "" : words.substr(space + 1);
+        if (w1 != argv[1]) continue;
+        int used = 1;
+        if (!w2.empty()) {
+            if (argc < 3 || w2 != argv[2]) continue;
+            used = 2;
+        }
+        try {
+            return v.run(argc - used, argv + used);
+        } catch (const niw::cli::UsageError& e) {
+            std::fprintf(stderr, "niw %s: %s\n", v.words, e.message.c_str());
+            return 2;
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "niw %s: %s\n", v.words, e.what());
+            return 1;
+        }
+    }
+    std::fprintf(stderr, "niw: unknown verb '%s%s%s' (niw --help lists them)\n", argv[1],
+                 argc > 2 ? " " : "", argc > 2 ? argv[2] : "");
+    return 2;
+}

@@ -1,0 +1,10 @@
+// The niw command's verbs (CONTRACTS.md section 4). Each verb lives in its own file,
+// takes argv after the verb words, returns the exit status, and prints `--help`.
+#pragma once
+
+namespace niw::cli {
+
+int fsr_decode(int argc, char** argv);  // niw fsr decode
+int sim_shoe(int argc, char** argv);    // niw sim shoe
+
+}  // namespace niw::cli

@@ -1,0 +1,58 @@
+// ADC code -> newtons, one monotone curve per shoe channel (seed section 5.1).
+// A calibration is fitted from press measurements (`channel,force,adc` rows, CONTRACTS.md
+// section 2): isotonic regression makes the points monotone, then a monotone
+// piecewise-cubic (Fritsch-Carlson) interpolant through them is tabulated for all 1024
+// codes, so converting a sample is one table lookup. Without a file the physically based
+// default (divider plus FSR power law, fsr_model.hpp) is used.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "niw/fsr/decoder.hpp"
+
+namespace niw::fsr {
+
+struct CalibrationPoint {
+    int channel;
+    double force_n;
+    double adc;
+};
+
+// Thrown for a missing, unreadable or malformed calibration; what() is one line that
+// names the file, the line and the problem.
+struct CalibrationError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+class Calibration {
+public:
+    // The physical default for every channel.
+    Calibration();
+
+    // Identity: forces are the raw codes (useful to see the ADC directly).
+    static Calibration raw_codes();
+    static Calibration physical_default();
+    // Fits every channel from the points; a channel without points keeps the default.
+    static Calibration fit(const std::vector<CalibrationPoint>& points);
+    // Reads `channel,force,adc` CSV (one header line) and fits it.
+    static Calibration load_csv(const std::string& path);
+    static std::vector<CalibrationPoint> parse_csv(std::string_view text,
+                                                   std::string_view name = "<text>");
+
+    float newtons(int channel, uint16_t code) const
+    {
+        return table_[static_cast<std::size_t>(channel)][code & 0x3FFu];
+    }
+    // forces[i] = curve of channel i applied to frame.code[i].
+    void apply(const Frame& frame, std::array<float, kChannels>& forces) const;
+
+private:
+    std::array<std::array<float, kAdcMax + 1>, kChannels> table_{};
+};
+
+}  // namespace niw::fsr
