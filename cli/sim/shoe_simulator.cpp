@@ -6,6 +6,10 @@
 #include <simavr/sim_elf.h>
 #include <simavr/sim_irq.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
@@ -28,9 +32,11 @@ constexpr std::uint32_t kMillivolts = 5000;  // Vcc = AVcc = AREF of the shoe
 
 // simavr's own chatter (configuration traces, the UART's console echo) is not ours to
 // show; its errors are.
+bool g_silent = false;  // while loading: our own message says what went wrong
+
 void quiet_logger(avr_t*, const int level, const char* format, va_list ap)
 {
-    if (level > LOG_ERROR) return;
+    if (g_silent || level > LOG_ERROR) return;
     std::fputs("simavr: ", stderr);
     std::vfprintf(stderr, format, ap);
 }
@@ -38,6 +44,22 @@ void quiet_logger(avr_t*, const int level, const char* format, va_list ap)
 // simavr paces a sleeping core to wall-clock time; the simulator counts cycles instead
 // and paces itself where it must (a pty).
 void no_sleep(avr_t*, avr_cycle_count_t) {}
+
+// Checks the ELF header before simavr sees the file (it reports a bad file on stderr in
+// words of its own, and accepts ELFs for other machines).
+void check_avr_elf(const std::string& path)
+{
+    unsigned char h[20] = {};
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) throw UsageError{"cannot open firmware '" + path + "': " + std::strerror(errno)};
+    const std::size_t n = std::fread(h, 1, sizeof h, f);
+    std::fclose(f);
+    if (n < sizeof h || std::memcmp(h, "\x7f" "ELF", 4) != 0)
+        throw UsageError{"firmware '" + path + "' is not an ELF file"};
+    const unsigned machine = h[5] == 2 ? (h[18] << 8 | h[19]) : (h[19] << 8 | h[18]);
+    if (h[4] != 1 || machine != 83)  // ELFCLASS32, EM_AVR
+        throw UsageError{"firmware '" + path + "' is an ELF file, but not for an AVR"};
+}
 
 }  // namespace
 
@@ -53,10 +75,21 @@ ShoeSimulator::ShoeSimulator(const std::string& elf_path, const niw::sim::ShoePr
     : profile_(profile), protocol_(protocol), keep_(keep_conversions)
 {
     avr_global_logger_set(quiet_logger);
+    check_avr_elf(elf_path);
     elf_firmware_t fw;
     std::memset(&fw, 0, sizeof fw);
-    if (elf_read_firmware(elf_path.c_str(), &fw) != 0 || fw.flashsize == 0)
-        throw UsageError{"'" + elf_path + "' is not a firmware ELF simavr can load"};
+    // simavr also perror()s a file libelf cannot parse: hush stderr meanwhile.
+    g_silent = true;
+    std::fflush(stderr);
+    const int saved_err = ::dup(STDERR_FILENO), null_fd = ::open("/dev/null", O_WRONLY);
+    if (null_fd >= 0) ::dup2(null_fd, STDERR_FILENO);
+    const int read = elf_read_firmware(elf_path.c_str(), &fw);
+    if (saved_err >= 0) ::dup2(saved_err, STDERR_FILENO);
+    for (int fd : {saved_err, null_fd})
+        if (fd >= 0) ::close(fd);
+    g_silent = false;
+    if (read != 0 || fw.flashsize == 0)
+        throw UsageError{"firmware '" + elf_path + "' has no program simavr can load"};
     if (fw.mmcu[0] && std::strcmp(fw.mmcu, "atmega328p") != 0)
         throw UsageError{"'" + elf_path + "' is built for " + fw.mmcu + ", not the shoe's atmega328p"};
     avr_ = avr_make_mcu_by_name("atmega328p");
