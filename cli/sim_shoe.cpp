@@ -262,14 +262,20 @@ void wait_for_reader(const Pty& p, double timeout)
     while (!reader_present(p.master) && now_s() < end) sleep_until(now_s() + 0.005);
 }
 
+// The last bytes may still be on their way from the master to the slave's input queue, so
+// the queue reads empty for a moment before they land: drained means empty twice, 50 ms
+// apart, with the master's own queue empty.
 void linger(const Pty& p, double timeout)
 {
     const double end = now_s() + timeout;
     const int s = ::open(p.slave.c_str(), O_RDONLY | O_NOCTTY | O_NONBLOCK);
-    while (now_s() < end) {
-        int queued = 0;
-        if (s < 0 || ::ioctl(s, TIOCINQ, &queued) != 0 || queued == 0) break;
-        sleep_until(now_s() + 0.01);
+    int empty_checks = 0;
+    while (s >= 0 && now_s() < end && empty_checks < 2) {
+        int in_slave = 0, in_master = 0;
+        if (::ioctl(s, TIOCINQ, &in_slave) != 0) break;
+        ::ioctl(p.master, TIOCOUTQ, &in_master);
+        empty_checks = (in_slave == 0 && in_master == 0) ? empty_checks + 1 : 0;
+        sleep_until(std::min(end, now_s() + 0.05));
     }
     if (s >= 0) ::close(s);
 }

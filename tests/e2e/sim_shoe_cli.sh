@@ -61,16 +61,8 @@ check "other seed, other bytes" bash -c "! cmp -s '$work/a.bin' '$work/c.bin'"
 check "3 s at 115200 baud is about 32 kB" test "$(wc -c <"$work/a.bin")" -gt 31000
 
 # --- ground truth -----------------------------------------------------------------------
-# adc_code(force) of niw::fsr::default_front_end(ch) (dsp/src/fsr/fsr_model.cpp), written
-# out again here as an independent oracle: Vcc -- FSR -- pin -- R1 -- GND, 10-bit ADC.
-model='function code(ch, f,   k, n, rs, act, r, r1, v, c) {
-  if (ch % 2 == 0) { k = 12e3; n = 1.0; rs = 1e3; act = 0.2; r1 = 10e3 }
-  else             { k = 6e3;  n = 0.9; rs = 250; act = 0.1; r1 = 4.7e3 }
-  r = (f >= act) ? rs + k * f ^ (-n) : 10e6
-  v = 5.0 * r1 / (r1 + r)
-  c = int(v / 5.0 * 1024.0)
-  return c > 1023 ? 1023 : c
-}'
+. "$top/tests/e2e/sim_lib.sh"
+model=$fsr_model_awk
 "$niw" sim shoe --baud 115200 --seconds 3 --seed 7 -o "$work/t.bin" --truth "$work/t.csv" 2>"$work/t.err"
 check "truth run gives the same bytes" cmp -s "$work/a.bin" "$work/t.bin"
 check "truth header" test "$(head -n 1 "$work/t.csv")" = "t,f0,f1,f2,f3,c0,c1,c2,c3"
@@ -84,9 +76,8 @@ check "truth codes within 1 LSB of the FSR model" awk -F, "$model"'
 check "truth times rise by one frame period" awk -F, 'NR > 6 { d = $1 - p; if (d < 0.00074 || d > 0.00076) { print NR, d; exit 1 } } { p = $1 }' "$work/t.csv"
 check "walking loads every sensor to tens of newtons" awk -F, 'NR > 1 { for (i = 2; i <= 5; i++) if ($i > m[i]) m[i] = $i }
   END { for (i = 2; i <= 5; i++) if (m[i] < 15 || m[i] > 60) exit 1 }' "$work/t.csv"
-# The bytes carry the truth's codes: decode the binary stream here (byte 0: 1ccc p vvv,
-# byte 1: 0vvvvvvv) and compare frame by frame.
-od -An -v -tu1 "$work/t.bin" | awk '{ for (i = 1; i <= NF; i++) { if ($i >= 128) { hi = $i } else print int((hi - 128) / 16), (hi % 8) * 128 + $i } }' >"$work/t.samples"
+# The bytes carry the truth's codes, frame by frame.
+shoe_samples "$work/t.bin" >"$work/t.samples"
 check "bytes sent carry the truth codes" awk -F'[ ,]' 'NR == FNR { ch[NR] = $1; v[NR] = $2; next }
   FNR > 1 { for (c = 0; c < 4; c++) { k = 4 * (FNR - 2) + c + 1; if (ch[k] != c || v[k] != $(6 + c)) { print FNR; exit 1 } } }' \
   "$work/t.samples" "$work/t.csv"

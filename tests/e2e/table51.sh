@@ -15,21 +15,7 @@ trap 'rm -rf "$work"' EXIT
 seconds=10
 fail=0
 
-# The binary stream as one sample per line: "channel value parity_ok", or "bad" for a
-# byte out of place.
-samples() {
-  od -An -v -tu1 "$1" | awk '
-    { for (i = 1; i <= NF; i++) {
-        b = $i
-        if (!have) { if (b < 128) { print "bad"; continue } hi = b; have = 1; continue }
-        have = 0
-        if (b >= 128) { print "bad"; hi = b; have = 1; continue }
-        ch = int((hi - 128) / 16); p = int(hi / 8) % 2; v = (hi % 8) * 128 + b
-        ones = 0; x = ch * 1024 + v
-        while (x > 0) { ones += x % 2; x = int(x / 2) }
-        print ch, v, ((ones + p) % 2 == 0) ? 1 : 0
-    } }'
-}
+. "$top/tests/e2e/sim_lib.sh"
 
 seed_fs=(476 961 1923 2778 5882)
 bauds=(9600 19200 38400 57600 115200)
@@ -48,7 +34,7 @@ for i in "${!bauds[@]}"; do
   ubrr=$(get ubrr) u2x=$(get u2x) bitrate=$(get bit_rate)
   bytes=$(wc -c <"$work/s$b.bin")
   [ "$bytes" = "$(get bytes)" ] || { echo "FAIL $b: summary says $(get bytes) bytes, file has $bytes"; fail=1; }
-  samples "$work/s$b.bin" >"$work/samples$b.txt"
+  shoe_samples "$work/s$b.bin" >"$work/samples$b.txt"
   # Every sample in place, parity right, channels cycling 0,1,2,3 from the start.
   if ! awk '$1 == "bad" || $3 != 1 || $1 != (NR - 1) % 4 { print "sample", NR, $0; bad = 1; exit }
             END { exit bad }' "$work/samples$b.txt"; then
