@@ -413,6 +413,70 @@ TEST(FsrDecoder, SpanPushStopsAtEachFrameSoCallbacksCanSwitchProtocol)
     EXPECT_EQ(d.stats().dropped_bytes, 1u + 7u + 11u);
 }
 
+// Whatever on_frame does to the decoder (switch protocol, resync, flush, read counters),
+// span pushing sees exactly what byte-by-byte pushing sees.
+TEST(FsrDecoder, SpanPushMatchesBytewiseWhenCallbacksActOnTheDecoder)
+{
+    const auto frames = random_frames(10000, 12);
+    Bytes s = encode(frames);
+    std::mt19937 rng(13);
+    for (std::size_t i = 0; i < s.size(); i += 1 + rng() % 200) s[i] ^= static_cast<uint8_t>(1u << (rng() % 8));
+    for (std::size_t i = 0; i < s.size(); i += 1 + rng() % 300) {  // some ASCII lines too
+        const Bytes line = ascii("\n1 2 3 4\n");
+        s.insert(s.begin() + static_cast<long>(i), line.begin(), line.end());
+    }
+    struct Seen {
+        Frame f;
+        DecoderStats stats;
+    };
+    auto act = [](StreamDecoder& d, std::size_t k) {
+        switch (k % 7) {
+        case 1: d.set_protocol(d.protocol() == Protocol::binary ? Protocol::ascii : Protocol::binary); break;
+        case 3: d.resync(); break;
+        case 5: {
+            Frame g;
+            d.flush(g);
+            break;
+        }
+        default: break;
+        }
+    };
+    auto same = [](const std::vector<Seen>& a, const std::vector<Seen>& b) {
+        ASSERT_EQ(a.size(), b.size());
+        for (std::size_t i = 0; i < a.size(); ++i) {
+            ASSERT_TRUE(a[i].f == b[i].f) << i;
+            expect_same_stats(a[i].stats, b[i].stats);
+        }
+    };
+    std::vector<Seen> bytewise, span;
+    {
+        StreamDecoder d;
+        Frame f;
+        for (uint8_t b : s)
+            if (d.push(b, f)) {
+                bytewise.push_back({f, d.stats()});
+                act(d, bytewise.size());
+            }
+    }
+    {
+        StreamDecoder d;
+        d.push(std::span<const uint8_t>(s), [&](const Frame& f) {
+            span.push_back({f, d.stats()});
+            act(d, span.size());
+        });
+        same(bytewise, span);
+        expect_same_stats(d.stats(), [&] {
+            StreamDecoder e;
+            Frame f;
+            std::size_t k = 0;
+            for (uint8_t b : s)
+                if (e.push(b, f)) act(e, ++k);
+            return e.stats();
+        }());
+    }
+    EXPECT_GT(bytewise.size(), 800u);
+}
+
 // ~1% of bytes hit by flips, drops and insertions anywhere (events may overlap): the
 // decoder agrees exactly with the plain reference, and every frame that arrived intact
 // (its 8 bytes untouched, followed by a sync byte or the end) is decoded exactly.

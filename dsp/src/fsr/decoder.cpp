@@ -64,8 +64,10 @@ StreamDecoder::StreamDecoder(Protocol protocol) : protocol_(protocol) {}
 void StreamDecoder::set_protocol(Protocol protocol)
 {
     if (protocol == protocol_) return;
-    resync();
+    take_lookahead();
+    discard_partial();
     protocol_ = protocol;
+    replay();
 }
 
 void StreamDecoder::drop(uint32_t n)
@@ -86,7 +88,7 @@ void StreamDecoder::clear_line()
     cr_ = false;
 }
 
-void StreamDecoder::resync()
+void StreamDecoder::discard_partial()
 {
     if (pending_ > 0) drop(pending_);
     if (stray_) drop(1);
@@ -95,19 +97,54 @@ void StreamDecoder::resync()
     clear_line();
 }
 
+// Byte by byte, on_frame would run right after the held frame's confirming byte (the
+// next frame's S0), with that frame's other bytes still unread: go back to that state
+// and keep the unread bytes for replay().
+void StreamDecoder::take_lookahead()
+{
+    if (lookahead_ == 0) return;
+    replay_ = held_;
+    replay_len_ = lookahead_;
+    pending_ = 8 - lookahead_;
+    lookahead_ = 0;
+}
+
+void StreamDecoder::replay()
+{
+    Frame unused;  // after a discard, 7 bytes cannot complete a frame in either protocol
+    for (uint32_t k = 8 - replay_len_; k < 8; ++k) {
+        ++stats_.bytes;
+        if (protocol_ == Protocol::binary) push_binary(replay_[k], unused);
+        else push_ascii(replay_[k], unused);
+    }
+    replay_len_ = 0;
+}
+
+void StreamDecoder::resync()
+{
+    take_lookahead();
+    discard_partial();
+    replay();
+}
+
 bool StreamDecoder::flush(Frame& out)
 {
+    if (lookahead_ > 0) {  // called from on_frame: the stream "ends" after the S0
+        resync();
+        return false;
+    }
     if (protocol_ == Protocol::binary && pending_ == 8) {
         deliver_binary(out);
         return true;
     }
     // A partial ASCII line at the end may be a truncated longer line: not a frame.
-    resync();
+    discard_partial();
     return false;
 }
 
 bool StreamDecoder::push(uint8_t byte, Frame& out)
 {
+    settle_lookahead();
     ++stats_.bytes;
     return protocol_ == Protocol::binary ? push_binary(byte, out) : push_ascii(byte, out);
 }
@@ -221,27 +258,39 @@ bool StreamDecoder::push_ascii(uint8_t b, Frame& out)
 
 std::size_t StreamDecoder::push_until_frame(const uint8_t* p, std::size_t n, Frame& out)
 {
+    settle_lookahead();  // in case an on_frame threw
     std::size_t i = 0;
     bool got = false;
     if (protocol_ == Protocol::binary) {
-        // Steady state: a complete frame is held and the next eight bytes are a clean
-        // frame, which confirms it (its first byte is a sync byte) and is held in turn.
-        // This is exactly what push_binary does byte by byte on such input.
-        if (pending_ == 8 && n >= 8) {
-            const uint64_t x = load64(p);
-            if (clean_frame(x)) {
-                deliver_binary(out);
-                std::memcpy(held_.data(), p, 8);
-                pending_ = 8;
-                i = 8;
+        while (i < n) {
+            // Steady state: a complete frame is held and the next eight bytes are a clean
+            // frame, which confirms it (its first byte is a sync byte) and is held in
+            // turn, exactly what push_binary would do byte by byte on such input.
+            if (pending_ == 8 && n - i >= 8) {
+                const uint64_t x = load64(p + i);
+                if (clean_frame(x)) {
+                    deliver_binary(out);
+                    std::memcpy(held_.data(), p + i, 8);
+                    pending_ = 8;
+                    i += 8;
+                    lookahead_ = 7;
+                    got = true;
+                    break;
+                }
+            }
+            if (push_binary(p[i++], out)) {
                 got = true;
+                break;
             }
         }
-        while (!got && i < n) got = push_binary(p[i++], out);
     } else {
-        while (!got && i < n) got = push_ascii(p[i++], out);
+        while (i < n)
+            if (push_ascii(p[i++], out)) {
+                got = true;
+                break;
+            }
     }
-    stats_.bytes += i;
+    stats_.bytes += i - lookahead_;
     has_frame_ = got;
     return i;
 }

@@ -72,8 +72,9 @@ public:
     bool push(uint8_t byte, Frame& out);
 
     // Feeds many bytes; calls on_frame(const Frame&) for every completed frame. Same
-    // result as pushing the bytes one at a time (on_frame may even change the protocol),
-    // but much faster: clean binary frames are checked eight bytes at a time.
+    // result as pushing the bytes one at a time, also when on_frame calls set_protocol,
+    // resync, flush or reads stats(), but much faster: clean binary frames are checked
+    // eight bytes at a time.
     template <class OnFrame>
     void push(std::span<const uint8_t> bytes, OnFrame&& on_frame)
     {
@@ -87,6 +88,7 @@ public:
             if (has_frame_) {
                 has_frame_ = false;
                 on_frame(static_cast<const Frame&>(f));
+                settle_lookahead();
             }
         }
     }
@@ -105,6 +107,17 @@ private:
     std::size_t push_until_frame(const uint8_t* p, std::size_t n, Frame& out);
     bool push_binary(uint8_t byte, Frame& out);
     bool push_ascii(uint8_t byte, Frame& out);
+    // The fast path reads a clean frame's 8 bytes in one go; until on_frame returns,
+    // only the first of them counts as consumed. If on_frame changes the decoder's state,
+    // the other 7 are replayed through the new state, as byte-by-byte pushing would.
+    void settle_lookahead()
+    {
+        stats_.bytes += lookahead_;
+        lookahead_ = 0;
+    }
+    void take_lookahead();
+    void replay();
+    void discard_partial();
     bool bad_line(uint8_t byte);
     void deliver_binary(Frame& out);
     void drop(uint32_t n);
@@ -113,6 +126,9 @@ private:
     Protocol protocol_;
     DecoderStats stats_{};
     bool has_frame_ = false;  // set by push_until_frame
+    uint32_t lookahead_ = 0;  // see settle_lookahead
+    uint32_t replay_len_ = 0;
+    std::array<uint8_t, 8> replay_{};
     bool in_gap_ = false;     // bytes dropped since the last delivered frame
     // Binary: bytes of the candidate frame (0..8; 8 = complete, waiting for the next
     // byte to confirm it), and a sync byte seen outside any candidate, kept one byte so
