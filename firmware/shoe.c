@@ -50,12 +50,16 @@ AVR_MCU_VOLTAGES(5000, 5000, 5000);
 #define NIW_UBRR ((F_CPU / 4 / BAUD - 1) / 2)
 #endif
 
+/* The queue is as short as keeps the UART busy: each queued byte is latency between a
+ * conversion and its transmission. A conversion (13 ADC clocks, 1664 CPU cycles) started
+ * when a sample's room frees up ends before the bytes still queued run out, even at
+ * 115200 baud (1360 cycles a byte; 1496 in simavr). */
 #if NIW_ASCII
 #define SAMPLE_MAX 5u /* "1023 " or "1023\n" */
-#define RING_SIZE 16u
+#define RING_SIZE 8u
 #else
 #define SAMPLE_MAX 2u
-#define RING_SIZE 8u /* small: each queued byte is latency */
+#define RING_SIZE 4u
 #endif
 #define RING_MASK (RING_SIZE - 1u)
 
