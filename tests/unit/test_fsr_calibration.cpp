@@ -145,6 +145,22 @@ TEST(FsrCalibration, NoisyDataGiveMonotoneCurves)
     }
 }
 
+TEST(FsrCalibration, ExtremeButValidRowsGiveFiniteMonotoneTables)
+{
+    // Codes a hair apart with the largest allowed force step: no secant may overflow.
+    const Calibration a = Calibration::fit({{0, 0, 0}, {0, 1e6, 1e-300}, {0, 1e6, 1023}});
+    const Calibration b = Calibration::fit({{1, 0, 3}, {1, 1e6, 3 + 2e-9}, {1, 0.5, 3 + 4e-9}, {1, 1e6, 1000}});
+    for (int c = 0; c <= 1023; ++c) {
+        ASSERT_TRUE(std::isfinite(a.newtons(0, static_cast<uint16_t>(c)))) << c;
+        ASSERT_TRUE(std::isfinite(b.newtons(1, static_cast<uint16_t>(c)))) << c;
+    }
+    EXPECT_TRUE(monotone(a, 0));
+    EXPECT_TRUE(monotone(b, 1));
+    EXPECT_EQ(a.newtons(0, 1023), 1e6f);
+    // Rows closer than 1e-9 of a code are one code: a channel needs two further apart.
+    EXPECT_THROW(Calibration::fit({{2, 1, 7}, {2, 2, 7 + 1e-10}}), CalibrationError);
+}
+
 TEST(FsrCalibration, ChannelsWithoutRowsKeepThePhysicalDefault)
 {
     const Calibration def = Calibration::physical_default();
@@ -231,6 +247,7 @@ TEST(FsrCalibration, EveryBadFileGivesOneLineNamingTheLine)
         {h + "0,nan,2\n", "cal.csv:2: force is NaN"},
         {h + "0,inf,2\n", "cal.csv:2: force inf is not finite"},
         {h + "0,-0.5,2\n", "cal.csv:2: force -0.5 is negative"},
+        {h + "0,1,2\n0,1.7e119,3\n", "cal.csv:3: force 1.7e+119 is beyond 1e+06 N"},
         {h + "0,1,2x\n", "cal.csv:2: adc '2x' is not a number"},
         {h + "0,1,1024\n", "cal.csv:2: adc 1024 out of range 0..1023"},
         {h + "0,1,-1\n", "cal.csv:2: adc -1 out of range 0..1023"},

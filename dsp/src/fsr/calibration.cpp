@@ -15,10 +15,14 @@ namespace {
 
 using Table = std::array<float, kAdcMax + 1>;
 
-// FsrModel::force_n's value at or beyond mechanical saturation ("unbounded").
+// FsrModel::force_n's value at or beyond mechanical saturation ("unbounded"); also the
+// largest force a calibration row may give (tables are float, a press reads far less).
 constexpr double kUnbounded = 1e6;
 
 bool saturated(double f) { return !(f < kUnbounded); }
+
+// Codes closer than this are one code (fractional adc values are averaged readings).
+constexpr double kSameCode = 1e-9;
 
 Table physical_table(int channel)
 {
@@ -100,11 +104,13 @@ std::vector<double> fritsch_carlson_tangents(const std::vector<Knot>& k)
 Table fitted_table(std::vector<Knot> pts)
 {
     std::sort(pts.begin(), pts.end(), [](const Knot& a, const Knot& b) { return a.x < b.x; });
-    // Rows at the same code become one point at their mean force.
+    // Rows at the same code become one point at their mean force. "The same" allows
+    // kSameCode, so that no secant between knots can overflow.
     std::vector<Knot> merged;
     for (const Knot& p : pts) {
-        if (!merged.empty() && merged.back().x == p.x) {
+        if (!merged.empty() && p.x - merged.back().x <= kSameCode) {
             Knot& q = merged.back();
+            q.x = (q.x * q.w + p.x * p.w) / (q.w + p.w);
             q.y = (q.y * q.w + p.y * p.w) / (q.w + p.w);
             q.w += p.w;
         } else {
@@ -170,6 +176,8 @@ std::string point_problem(const CalibrationPoint& p)
     if (std::isnan(p.force_n)) return "force is NaN";
     if (!std::isfinite(p.force_n)) return "force " + number_text(p.force_n) + " is not finite";
     if (p.force_n < 0.0) return "force " + number_text(p.force_n) + " is negative";
+    if (p.force_n > kUnbounded)
+        return "force " + number_text(p.force_n) + " is beyond " + number_text(kUnbounded) + " N";
     if (!std::isfinite(p.adc)) return "adc " + number_text(p.adc) + " is not finite";
     if (p.adc < 0.0 || p.adc > kAdcMax)
         return "adc " + number_text(p.adc) + " out of range 0.." + std::to_string(kAdcMax);
@@ -189,8 +197,9 @@ Calibration fit_rows(const std::vector<Row>& rows, std::string_view name)
     for (int ch = 0; ch < kChannels; ++ch) {
         auto& pts = per[static_cast<std::size_t>(ch)];
         if (pts.empty()) continue;
-        const bool distinct = std::any_of(pts.begin(), pts.end(),
-                                          [&](const Knot& k) { return k.x != pts[0].x; });
+        const auto [lo, hi] = std::minmax_element(
+            pts.begin(), pts.end(), [](const Knot& a, const Knot& b) { return a.x < b.x; });
+        const bool distinct = hi->x - lo->x > kSameCode;
         if (!distinct)
             fail(name, last_line[static_cast<std::size_t>(ch)],
                  "channel " + std::to_string(ch) + " has rows at only one adc code (" +

@@ -5,7 +5,7 @@
 // codes, so converting a sample is one table lookup. Without a file the physically based
 // default (divider plus FSR power law, fsr_model.hpp) is used.
 //
-// Choices. Rows at the same code are merged into their mean force. Pool-adjacent-
+// Choices. Rows at the same code (within 1e-9) are merged into their mean force. Pool-adjacent-
 // violators makes force non-decreasing in code (weighted by rows); each pooled block
 // becomes one knot at the mean of its codes and forces, so strictly monotone data are
 // interpolated exactly. Below the lowest knot the curve goes straight to 0 N at code 0
@@ -18,7 +18,8 @@
 // cannot reach hold the last reachable force, so every table entry is finite.
 // CSV: one header line `channel,force,adc` (any case), fields separated by commas,
 // whitespace around fields ignored, `#` starts a comment, blank lines skipped; adc may
-// be fractional (averaged readings). Errors name the file, the line and the problem.
+// be fractional (averaged readings); forces are 0..1e6 N. Errors name the file, the line
+// and the problem.
 #pragma once
 
 #include <array>
