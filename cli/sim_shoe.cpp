@@ -58,6 +58,8 @@ divider and FSR model (Interlink 400 under the heel, 402 under the toe).
                       seconds (default 10; 0 starts at once)
   --linger S          with --pty: after the last byte, keep the pty open until the reader
                       has drained it, at most S seconds (default 2)
+  --realtime          pace the bytes to real time whatever the output (e.g. -o one end
+                      of a socat pty pair, as a real shoe would send them)
   --truth T.csv       write one row per transmitted frame: t,f0,f1,f2,f3,c0,c1,c2,c3 (t =
                       simulated start of the frame's channel-0 conversion; f = newtons
                       injected; c = the ADC code simavr produced)
@@ -86,6 +88,7 @@ struct Options {
     niw::sim::GaitParams gait;
     std::string out, truth, press, firmware;
     bool pty = false;
+    bool realtime = false;  // pace -o to the wall clock too (e.g. one end of a socat pty)
     double wait_reader = 10.0, linger = 2.0;
     int press_points = 60;
 };
@@ -156,6 +159,8 @@ Options parse(int argc, char** argv)
             o.out = v;
         } else if (a == "--pty") {
             o.pty = true;
+        } else if (a == "--realtime") {
+            o.realtime = true;
         } else if (take_option(argc, argv, i, "--wait-reader", v)) {
             o.wait_reader = parse_nonnegative("--wait-reader", v);
         } else if (take_option(argc, argv, i, "--linger", v)) {
@@ -445,14 +450,15 @@ int sim_shoe(int argc, char** argv)
         simulator.drop_conversions(used);
     };
 
-    const double chunk_s = o.pty ? 0.002 : 0.05;
+    const bool paced = o.pty || o.realtime;
+    const double chunk_s = paced ? 0.002 : 0.05;
     const auto chunk = static_cast<std::uint64_t>(chunk_s * hz);
     const double wall0 = now_s();
     const double sim0 = simulator.seconds();
     for (std::uint64_t c = simulator.cycle(); ; ) {
         auto& bytes = simulator.bytes();
         if (!bytes.empty()) {
-            if (o.pty) sleep_until(wall0 + (simulator.seconds() - sim0));
+            if (paced) sleep_until(wall0 + (simulator.seconds() - sim0));
             if (sink) sink->write(bytes.data(), bytes.size());
             bytes.clear();
         }
