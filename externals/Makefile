@@ -7,3 +7,8 @@ ldlibs = $(NIW_CORE_LIB) -lpthread
 datafiles = $(wildcard ../help/*-help.pd) niw-meta.pd ../README.md ../LICENSE
 PDLIBBUILDER_DIR = /usr/share/pd-lib-builder
 include $(PDLIBBUILDER_DIR)/Makefile.pdlibbuilder
+
+# pd-lib-builder only tracks .h prerequisites, and only for `make all`: every object also
+# depends on the adapter and the core's headers, and every binary on the core library.
+$(class.sources:.cpp=.o): niw_pd.hpp $(shell find ../dsp/include -name '*.h*')
+$(class.sources:.cpp=.$(extension)): $(NIW_CORE_LIB)
