@@ -85,6 +85,13 @@ json.dump({"frames": [[c * N_PER_CODE for c in fr] for fr in frames], "steps": s
 EOF
 [ -s "$work/stream.bin" ] || fail "could not write the test stream"
 
+# A device that does not exist: one line from shoes.pd naming it (after [comport]'s own).
+(cd "$top" && timeout 20 pd -nogui -nosound -noprefs -stderr -path build/pd -path patches \
+   -open patches/shoes.pd -send "shoes-device $work/no-such-device" -send "pd quit") \
+   >"$work/pd.log" 2>&1
+grep -q "^shoes: could not open $work/no-such-device - check the device name$" "$work/pd.log" \
+  || fail "no line naming the missing device"
+
 socat pty,raw,echo=0,link="$work/shoe" pty,raw,echo=0,link="$work/host" 2>"$work/socat.log" &
 pids+=($!)
 for _ in $(seq 50); do [ -e "$work/shoe" ] && [ -e "$work/host" ] && break; sleep 0.1; done
