@@ -139,10 +139,20 @@ pty_pair() {  # starts socat linking $work/$1 (writer) and $work/$2 (reader)
   for _ in $(seq 100); do [ -e "$work/$1" ] && [ -e "$work/$2" ] && return 0; sleep 0.05; done
   return 1
 }
+# The decoder has set the reader's side raw (so bytes written now arrive untranslated).
+wait_raw() {
+  for _ in $(seq 200); do stty -F "$work/r1" -a 2>/dev/null | grep -q -- '-icanon' && return 0; sleep 0.05; done
+  echo "the decoder never set $work/r1 raw"; return 1
+}
+# The decoder has written at least N lines to FILE (rows are flushed per read from a tty).
+wait_rows() {
+  for _ in $(seq 200); do [ "$(grep -c '' "$2" 2>/dev/null)" -ge "$1" ] && return 0; sleep 0.05; done
+  echo "only $(grep -c '' "$2") lines in $2"; return 1
+}
 if pty_pair w1 r1; then
-  "$niw" fsr decode --seconds 2 "$work/r1" >"$work/pty.csv" 2>"$work/pty.err" &
+  "$niw" fsr decode --seconds 4 "$work/r1" >"$work/pty.csv" 2>"$work/pty.err" &
   dec=$!
-  sleep 0.5
+  wait_raw
   cat "$work/frames.bin" >"$work/w1"
   wait "$dec"
   check "pty: --seconds ends with exit 0" test $? -eq 0
@@ -152,20 +162,21 @@ if pty_pair w1 r1; then
   # SIGINT: stops cleanly, keeps what was read.
   "$niw" fsr decode "$work/r1" >"$work/int.csv" 2>"$work/int.err" &
   dec=$!
-  sleep 0.5
+  wait_raw
   cat "$work/frames.bin" >"$work/w1"
-  sleep 0.5
+  wait_rows 303 "$work/int.csv"  # all but the last frame, held for its confirmation
   kill -INT "$dec"
   wait "$dec"
   check "pty: SIGINT ends with exit 0" test $? -eq 0
   check "pty: SIGINT keeps every frame" cmp -s "$work/int.csv" "$work/want_raw.csv"
+  check "pty: the decoder restored the tty's settings" sh -c "stty -F '$work/r1' -a | grep -q -- ' icanon'"
 
   # The device goes away before --seconds: one line naming it, non-zero exit.
-  "$niw" fsr decode --seconds 20 "$work/r1" >"$work/gone.csv" 2>"$work/gone.err" &
+  "$niw" fsr decode --seconds 30 "$work/r1" >"$work/gone.csv" 2>"$work/gone.err" &
   dec=$!
-  sleep 0.5
+  wait_raw
   cat "$work/frames.bin" >"$work/w1"
-  sleep 0.5
+  wait_rows 303 "$work/gone.csv"
   kill "$socat_pid"
   wait "$dec"
   rc=$?
