@@ -85,10 +85,12 @@ json.dump({"frames": [[c * N_PER_CODE for c in fr] for fr in frames], "steps": s
 EOF
 [ -s "$work/stream.bin" ] || fail "could not write the test stream"
 
-# A device that does not exist: one line from shoes.pd naming it (after [comport]'s own).
+# A device that does not exist, named as an abstraction argument ([shoes DEVICE BAUD]):
+# one line from shoes.pd naming it (after [comport]'s own).
+printf '#N canvas 0 0 400 200 12;\n#X obj 10 10 shoes %s 57600;\n' "$work/no-such-device" \
+  >"$work/missing.pd"
 (cd "$top" && timeout 20 pd -nogui -nosound -noprefs -stderr -path build/pd -path patches \
-   -open patches/shoes.pd -send "shoes-device $work/no-such-device" -send "pd quit") \
-   >"$work/pd.log" 2>&1
+   -open "$work/missing.pd" -send "pd quit") >"$work/pd.log" 2>&1
 grep -q "^shoes: could not open $work/no-such-device - check the device name$" "$work/pd.log" \
   || fail "no line naming the missing device"
 
