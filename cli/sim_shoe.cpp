@@ -326,9 +326,10 @@ int sim_shoe(int argc, char** argv)
     const auto protocol = o.protocol == "ascii" ? ShoeSimulator::Protocol::ascii : ShoeSimulator::Protocol::binary;
     const bool ascii = protocol == ShoeSimulator::Protocol::ascii;
 
-    // The press holds each force for a few frames at the slowest a frame can be sent.
+    // The press holds each force for 32 frames at the slowest a frame can be sent, and
+    // reports the mean of that channel's dithered readings (shoe_profile.hpp).
     const double frame_s = 4.0 * (ascii ? 5.0 : 2.0) * 11.0 / static_cast<double>(o.baud);
-    const double press_dwell = 4.0 * frame_s;
+    const double press_dwell = 32.0 * frame_s;
     std::unique_ptr<niw::sim::ShoeProfile> profile;
     const niw::sim::PressProfile* press = nullptr;
     double seconds = o.seconds;
@@ -406,7 +407,8 @@ int sim_shoe(int argc, char** argv)
     }
 
     struct PressReading {
-        int code = -1;
+        long sum = 0;
+        int count = 0;
     };
     std::vector<PressReading> press_codes(press ? static_cast<std::size_t>(4 * press->points()) : 0);
 
@@ -427,7 +429,11 @@ int sim_shoe(int argc, char** argv)
             if (press) {
                 const auto seg = press->segment(static_cast<double>(c.cycle) / hz);
                 if (seg.channel >= 0 && seg.channel == c.channel)
-                    press_codes[static_cast<std::size_t>(seg.channel * press->points() + seg.index)].code = c.code;
+                    {
+                    auto& r = press_codes[static_cast<std::size_t>(seg.channel * press->points() + seg.index)];
+                    r.sum += c.code;
+                    ++r.count;
+                }
             }
         }
         if (truth) {
@@ -472,11 +478,12 @@ int sim_shoe(int argc, char** argv)
     if (press_out) {
         for (int ch = 0; ch < 4; ++ch)
             for (int k = 0; k < press->points(); ++k) {
-                const int code = press_codes[static_cast<std::size_t>(ch * press->points() + k)].code;
-                if (code < 0)
-                    throw std::runtime_error("press: no conversion of channel " + std::to_string(ch) +
-                                             " during step " + std::to_string(k));
-                std::fprintf(press_out, "%d,%.6g,%d\n", ch, press->sweep(ch)[static_cast<std::size_t>(k)], code);
+                const PressReading& r = press_codes[static_cast<std::size_t>(ch * press->points() + k)];
+                if (r.count < 8)
+                    throw std::runtime_error("press: only " + std::to_string(r.count) + " conversions of channel " +
+                                             std::to_string(ch) + " during step " + std::to_string(k));
+                std::fprintf(press_out, "%d,%.6g,%.4f\n", ch, press->sweep(ch)[static_cast<std::size_t>(k)],
+                             static_cast<double>(r.sum) / r.count);
             }
         close_file(press_out);
     }

@@ -163,8 +163,9 @@ void ShoeSimulator::on_adc_trigger(avr_irq_t*, std::uint32_t value, void* param)
     const std::uint64_t cyc = self->avr_->cycle;
     const double t = static_cast<double>(cyc) / self->frequency_;
     const double force = self->profile_.forces(t)[ch];
-    avr_raise_irq(self->adc_in_[ch],
-                  simavr_adc_millivolts(niw::fsr::default_front_end(ch).pin_voltage(force)));
+    const auto front_end = niw::fsr::default_front_end(ch);
+    const double dither_v = self->profile_.dither_lsb(ch, t) * front_end.vref_v / 1024.0;
+    avr_raise_irq(self->adc_in_[ch], simavr_adc_millivolts(front_end.pin_voltage(force) + dither_v));
     if (!self->keep_) return;
     self->capture_last_code();
     self->conversions_.push_back({cyc, ch, force, 0, false});

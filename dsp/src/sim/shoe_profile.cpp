@@ -231,6 +231,14 @@ ShoeForces PressProfile::forces(double t) const
     return f;
 }
 
+double PressProfile::dither_lsb(int channel, double t) const
+{
+    const Segment s = segment(t);
+    if (s.channel != channel) return 0.0;
+    const double k = (t - start_s_) / dwell_s_;
+    return (k - std::floor(k)) - 0.5;
+}
+
 double PressProfile::end_s() const { return start_s_ + kShoeChannels * points_ * dwell_s_; }
 
 }  // namespace niw::sim

@@ -24,6 +24,8 @@ public:
     virtual ~ShoeProfile() = default;
     // Forces at time t_s (seconds from the start); a pure function of t_s.
     virtual ShoeForces forces(double t_s) const = 0;
+    // An offset added to the pin voltage, in ADC steps (LSB); 0 unless a profile dithers.
+    virtual double dither_lsb(int /*channel*/, double /*t_s*/) const { return 0.0; }
 };
 
 struct GaitParams {
@@ -86,6 +88,10 @@ private:
 
 // The calibration press (seed section 5.1, a press on a weighing scale): one channel at a
 // time, a staircase of static forces held for `dwell_s` each, the others unloaded.
+// While a force is held the pin voltage is swept across one ADC step (a ramp from -0.5 to
+// +0.5 LSB, as a dithered measurement does), so the mean of the readings of one step is
+// the voltage's position in codes minus one half: a fractional `adc` whose calibration
+// curve, read at an integer code, gives the force at the centre of that code's interval.
 class PressProfile final : public ShoeProfile {
 public:
     struct Segment {
@@ -99,6 +105,7 @@ public:
     PressProfile(int points, double dwell_s, double start_s = 0.0);
 
     ShoeForces forces(double t_s) const override;
+    double dither_lsb(int channel, double t_s) const override;
     Segment segment(double t_s) const;
     double end_s() const;
     int points() const { return points_; }
