@@ -72,6 +72,9 @@ externals: $(CORE_LIB)
 	$(MAKE) -C externals --no-print-directory NIW_CORE_LIB=$(CURDIR)/$(CORE_LIB) \
 	  CXX="$(CXX)" CFLAGS="$(WARN) $(OPT) $(ARCH) -fno-fast-math" \
 	  install objectsdir=$(CURDIR)/$(BUILD)/pd
+	@# Only the installed copy may remain: Pd must find [niw/NAME] in build/pd, never a
+	@# stray binary in the source tree (its object files stay, so relinking is cheap).
+	rm -f externals/*.pd_linux
 
 firmware:
 	$(MAKE) -C firmware --no-print-directory OUT=$(CURDIR)/$(BUILD)/firmware
