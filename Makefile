@@ -79,7 +79,21 @@ externals: $(CORE_LIB)
 firmware:
 	$(MAKE) -C firmware --no-print-directory OUT=$(CURDIR)/$(BUILD)/firmware
 
-unit-tests: $(BUILD)/tests/unit_tests $(BUILD)/tests/unit_tests_asan
+# Pd-level allocation counting (tests/pd/alloc-*.pd): the unit tests' malloc hook as a
+# library tests/run preloads into the real pd, and the test-only [alloccount] that reads
+# it. Neither is installed.
+ALLOC_SO := $(BUILD)/tests/libniw_alloccount.so
+ALLOC_PD := $(BUILD)/tests/pd/alloccount.pd_linux
+
+unit-tests: $(BUILD)/tests/unit_tests $(BUILD)/tests/unit_tests_asan $(ALLOC_SO) $(ALLOC_PD)
+
+$(ALLOC_SO): tests/support/alloc_count.cpp tests/support/alloc_count.hpp
+	@mkdir -p $(@D)
+	$(CXX) $(CXXSTD) $(OPT) $(ARCH) $(WARN) -fPIC -shared $(INCLUDES) -o $@ $<
+
+$(ALLOC_PD): tests/pd/support/alloccount.c
+	@mkdir -p $(@D)
+	$(CC) -std=c99 $(OPT) $(ARCH) $(WARN) -fPIC -shared -I/usr/include/pd -o $@ $< -ldl
 
 $(BUILD)/tests/unit_tests: $(UNIT_OBJ) $(CORE_LIB)
 	@mkdir -p $(@D)

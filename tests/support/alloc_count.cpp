@@ -3,10 +3,15 @@
 #include <cstdlib>
 
 namespace {
-thread_local uint64_t g_allocations = 0;
-}
+// initial-exec: in the preloaded shared library a general-dynamic TLS access may go
+// through __tls_get_addr, which can itself call malloc (recursion) on a thread's first
+// access; a library loaded at startup lives in static TLS, where this model is valid.
+__attribute__((tls_model("initial-exec"))) thread_local uint64_t g_allocations = 0;
+}  // namespace
 
 uint64_t niw::test::thread_allocations() { return g_allocations; }
+
+extern "C" uint64_t niw_test_thread_allocations(void) { return g_allocations; }
 
 #if defined(NIW_SANITIZED)
 // Declared here because GCC ships the sanitizer runtime without its headers.

@@ -7,6 +7,10 @@
 //
 // Plain builds interpose malloc/calloc/realloc/aligned allocation (operator new goes
 // through malloc); sanitizer builds use the sanitizer's own malloc hooks.
+//
+// Pd-level tests use the same file as a preloaded library (build/tests/
+// libniw_alloccount.so, LD_PRELOAD into the real pd); the test external [alloccount]
+// reads the count through the C entry point below.
 #pragma once
 
 #include <cstddef>
@@ -27,3 +31,7 @@ private:
 };
 
 }  // namespace niw::test
+
+// The same count with C linkage, so that a plain-C Pd external can find it with
+// dlsym(RTLD_DEFAULT, "niw_test_thread_allocations") when this file is preloaded.
+extern "C" uint64_t niw_test_thread_allocations(void);
