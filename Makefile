@@ -83,7 +83,9 @@ firmware:
 # library tests/run preloads into the real pd, and the test-only [alloccount] that reads
 # it. Neither is installed.
 ALLOC_SO := $(BUILD)/tests/libniw_alloccount.so
-ALLOC_PD := $(BUILD)/tests/pd/alloccount.pd_linux
+# .so rather than .pd_linux: Pd loads both, and only the library's own objects end in
+# .pd_linux (checks look for a help patch beside every one).
+ALLOC_PD := $(BUILD)/tests/pd/alloccount.so
 
 unit-tests: $(BUILD)/tests/unit_tests $(BUILD)/tests/unit_tests_asan $(ALLOC_SO) $(ALLOC_PD)
 
@@ -116,13 +118,15 @@ $(BUILD)/fuzz/%: tests/fuzz/%.cpp $(CORE_SRC)
 fuzzers: $(FUZZERS)
 
 # `make test`: install what is missing, build, run every test, end with "N passed, N failed".
+JOBS := -j$(shell nproc 2>/dev/null || echo 2)
+
 test: deps
-	@$(MAKE) --no-print-directory all fuzzers
+	@$(MAKE) --no-print-directory $(JOBS) all fuzzers
 	@tests/run
 
 # `make demo`: the shoes end to end, headless, on simulated walking.
 demo: deps
-	@$(MAKE) --no-print-directory all
+	@$(MAKE) --no-print-directory $(JOBS) all
 	@tests/demo/shoes-demo
 
 bench: deps
