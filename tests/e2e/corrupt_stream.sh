@@ -8,15 +8,8 @@
 # (FsrDecoder.SpacedCorruptionGivesExactlyThePredictedFramesAndCounters); a second,
 # dense corruption is checked for survival and consistent counters.
 set -uo pipefail
-top=${NIW_TOP:-$(cd "$(dirname "$0")/../.." && pwd)}
-niw=${NIW:-$top/build/bin/niw}
-work=$(mktemp -d)
+. "$(dirname "$0")/lib/common.sh"
 trap 'rm -rf "$work"' EXIT
-fails=0
-check() {  # check NAME CONDITION...
-  local name=$1; shift
-  if "$@"; then echo "ok   $name"; else echo "FAIL $name"; fails=$((fails + 1)); fi
-}
 
 NIW_CORRUPT_STREAM_DIR=$work "$top/build/tests/unit_tests" \
   --gtest_filter=FsrDecoder.SpacedCorruptionGivesExactlyThePredictedFramesAndCounters >"$work/gtest.log" 2>&1

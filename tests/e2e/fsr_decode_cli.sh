@@ -4,16 +4,9 @@
 # CONTRACTS.md section 2), stdin, -o, --rate and the default rate per --baud, ASCII, a
 # real pty (socat) set raw, SIGINT, and a device that goes away.
 set -uo pipefail
-top=${NIW_TOP:-$(cd "$(dirname "$0")/../.." && pwd)}
-niw=${NIW:-$top/build/bin/niw}
-work=$(mktemp -d)
+. "$(dirname "$0")/lib/common.sh"
 pids=()
 trap 'for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done; rm -rf "$work"' EXIT
-fails=0
-check() {  # check NAME CONDITION...
-  local name=$1; shift
-  if "$@"; then echo "ok   $name"; else echo "FAIL $name"; fails=$((fails + 1)); fi
-}
 
 # --- inputs made here: frames, their bytes, and the CSV they must give ---------------
 /usr/bin/python3 - "$work" <<'PY'

@@ -24,20 +24,13 @@ fail() { echo "FAIL: $*"; echo "--- pd:"; cat "$work/pd.log"; exit 1; }
 port=$($py -c 'import socket; s=socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 
 # The stream, its expected frames and events; calibration: 0.05 N per code on every channel.
-$py - "$work" <<'EOF'
+$py - "$work" "$top/tests/e2e/lib" <<'EOF'
 import json, sys
 work = sys.argv[1]
+sys.path.insert(0, sys.argv[2])
+from fsr_wire import frame as frame_bytes
 N_PER_CODE = 0.05
 ON, OFF = 5.0, 2.0          # shoes.pd's default thresholds (newtons)
-
-def parity(ch, v):
-    return bin(((ch & 7) << 10) | (v & 0x3FF)).count("1") & 1
-
-def frame_bytes(codes):
-    out = bytearray()
-    for ch, v in enumerate(codes):
-        out += bytes([0x80 | (ch << 4) | (parity(ch, v) << 3) | ((v >> 7) & 7), v & 0x7F])
-    return out
 
 def ramp(a, b, n):
     return [round(a + (b - a) * (i + 1) / n) for i in range(n)]

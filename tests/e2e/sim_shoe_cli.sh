@@ -3,15 +3,8 @@
 # for the same walk, ground truth that agrees with the FSR model and with the bytes sent,
 # a CSV profile, the calibration press, and the pty paced to real time.
 set -uo pipefail
-top=${NIW_TOP:-$(cd "$(dirname "$0")/../.." && pwd)}
-niw=${NIW:-$top/build/bin/niw}
-work=$(mktemp -d)
+. "$(dirname "$0")/lib/common.sh"
 trap 'rm -rf "$work"; [ -n "${simpid:-}" ] && kill "$simpid" 2>/dev/null' EXIT
-fails=0
-check() {  # check NAME CONDITION...
-  local name=$1; shift
-  if "$@"; then echo "ok   $name"; else echo "FAIL $name"; fails=$((fails + 1)); fi
-}
 
 # --- help -----------------------------------------------------------------------------
 "$niw" sim shoe --help >"$work/help.txt" 2>&1

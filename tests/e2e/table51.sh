@@ -8,9 +8,7 @@
 # Also runs the ASCII firmware and checks that it prints sane `v0 v1 v2 v3` lines that
 # carry exactly the codes the ADC produced.
 set -euo pipefail
-top=${NIW_TOP:-$(cd "$(dirname "$0")/../.." && pwd)}
-niw=${NIW:-$top/build/bin/niw}
-work=$(mktemp -d)
+. "$(dirname "$0")/lib/common.sh"
 trap 'rm -rf "$work"' EXIT
 seconds=10
 fail=0
