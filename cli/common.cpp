@@ -55,6 +55,16 @@ bool take_option(int argc, char** argv, int& i, std::string_view option, std::st
     return true;
 }
 
+bool help_requested(int argc, char** argv, const char* usage)
+{
+    for (int i = 1; i < argc; ++i)
+        if (std::string_view(argv[i]) == "--help" || std::string_view(argv[i]) == "-h") {
+            std::fputs(usage, stdout);
+            return true;
+        }
+    return false;
+}
+
 std::string executable_dir()
 {
     char buf[PATH_MAX];

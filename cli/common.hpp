@@ -25,6 +25,9 @@ long parse_integer(std::string_view option, std::string_view text);
 // True when argv[i] is OPTION; then `value` takes argv[++i] (throws if missing).
 bool take_option(int argc, char** argv, int& i, std::string_view option, std::string& value);
 
+// True (after printing `usage` to stdout) when any argument is --help or -h.
+bool help_requested(int argc, char** argv, const char* usage);
+
 // Directory of the running executable (for files installed beside it).
 std::string executable_dir();
 

@@ -246,11 +246,7 @@ struct SigintGuard {
 
 int fsr_decode(int argc, char** argv)
 {
-    for (int i = 1; i < argc; ++i)
-        if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
-            std::fputs(kUsage, stdout);
-            return 0;
-        }
+    if (help_requested(argc, argv, kUsage)) return 0;
     const Options o = parse(argc, argv);
     bool newtons = false;
     const fsr::Calibration cal = load_calibration(o.calibration, newtons);

@@ -316,11 +316,7 @@ private:
 
 int sim_shoe(int argc, char** argv)
 {
-    for (int i = 1; i < argc; ++i)
-        if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
-            std::fputs(kHelp, stdout);
-            return 0;
-        }
+    if (help_requested(argc, argv, kHelp)) return 0;
     const Options o = parse(argc, argv);
     const std::string elf = find_firmware(o);
     const auto protocol = o.protocol == "ascii" ? ShoeSimulator::Protocol::ascii : ShoeSimulator::Protocol::binary;
