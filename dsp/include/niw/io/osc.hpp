@@ -36,11 +36,12 @@ private:
     std::span<uint8_t> buf_;
     std::size_t size_ = 0;
     bool ok_ = true;
-    // Implementation state; the implementer may change it.
-    std::size_t msg_start_ = 0, bundle_start_ = 0;
-    std::string_view tags_;
-    std::size_t next_tag_ = 0;
+    // Implementation state; the implementer may change it. The type tags are read back
+    // from the buffer, so the caller's string need not outlive begin_message.
+    std::size_t msg_start_ = 0;  // where the open message (or its bundle size field) starts
+    std::size_t tags_at_ = 0, tags_count_ = 0, next_tag_ = 0;
     bool in_bundle_ = false, in_message_ = false;
+    bool expect_tag(char tag);  // the next argument's tag is `tag` (else ok() turns false)
 };
 
 }  // namespace niw::io
