@@ -127,7 +127,7 @@ test: deps
 # `make demo`: the shoes end to end, headless, on simulated walking.
 demo: deps
 	@$(MAKE) --no-print-directory $(JOBS) all
-	@tests/demo/shoes-demo
+	@tests/demo/run
 
 bench: deps
 	@$(MAKE) --no-print-directory $(BENCHES)

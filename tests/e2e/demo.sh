@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# `make demo`'s script runs headless to the end, hears every simulated step and makes
-# its picture (a shorter walk than the demo's default).
+# `make demo`'s script runs headless to the end, every part succeeds (each checks its own
+# result against the simulators' ground truth) and makes its picture; shorter runs than
+# the demo's defaults.
 set -eu
-NIW_DEMO_SECONDS=4 "$NIW_TOP/tests/demo/shoes-demo"
-[ -s "$NIW_TOP/build/demo/shoes.png" ] || { echo "no picture"; exit 1; }
+NIW_DEMO_SECONDS=4 "$NIW_TOP/tests/demo/run"
+for png in shoes/shoes.png; do
+  [ -s "$NIW_TOP/build/demo/$png" ] || { echo "no picture build/demo/$png"; exit 1; }
+done
