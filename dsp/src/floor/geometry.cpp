@@ -20,7 +20,7 @@ Point Geometry::sensor_position(int index) const
 
 int Geometry::tile_at(Point p) const
 {
-    if (!(p.x_m >= 0.0 && p.y_m >= 0.0 && p.x_m < width_m() && p.y_m < depth_m())) return -1;
+    if (!(p.x_m >= 0.0 && p.y_m >= 0.0 && p.x_m <= width_m() && p.y_m <= depth_m())) return -1;
     const int c = static_cast<int>(p.x_m / pitch_m), r = static_cast<int>(p.y_m / pitch_m);
     return tile_index(r < rows ? r : rows - 1, c < cols ? c : cols - 1);
 }

@@ -5,8 +5,19 @@
 // contact stays on the floor. A new contact gets a new id; ids are never reused within a
 // run (they stay below 2^24, exact as Pd floats); a contact missing for up to
 // `max_missing_frames` frames keeps its id when it comes back.
+//
+// The group's centroid is the force-weighted mean of its tiles' centroids, which by each
+// tile's equilibrium is the pressure centroid of everything the group carries. Grouping
+// uses two bounds that hold for any one foot: its tiles' centroids lie inside its
+// footprint (no two farther apart than `foot_m`), and by the law of total variance their
+// force-weighted spread is at most the foot's own pressure spread (`foot_radius_m`). A
+// tile stays with the contact that loaded it (a foot on the floor does not jump), a newly
+// loaded tile joins a neighbouring contact if the bounds still hold, and the rest form the
+// fewest new contacts that satisfy them; those are matched to the contacts that lost their
+// tiles by an optimal gated assignment (Hungarian algorithm).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -21,12 +32,17 @@ struct Contact {
     Point position;        // pressure centroid
     double force_n = 0.0;
     int tiles = 0;         // how many tiles carry it
+    int missing_frames = 0;  // 0: measured this frame; > 0 only with hold_missing
 };
 
 struct ContactConfig {
     double tile_threshold_n = 20.0;  // a tile carrying less is not part of any contact
     double gate_m = 0.35;            // farthest a contact may move between frames and keep its id
     int max_missing_frames = 2;      // frames a contact may vanish and keep its id
+    double foot_m = 0.25;            // farthest apart two tile centroids of one contact may be
+    double foot_radius_m = 0.09;     // largest force-weighted spread (rms) of one contact's tiles
+    bool hold_missing = false;       // report a missing contact (force 0, at its last position)
+                                     // until it is dropped, so that its id stays alive
 };
 
 const char* validate(const ContactConfig& config);  // why it is refused, or nullptr
@@ -48,15 +64,64 @@ public:
     uint32_t next_id() const { return next_id_; }
 
 private:
+    struct Track {
+        uint32_t id = 0;
+        Point position;
+        double force_n = 0.0;
+        int missing = 0;             // frames since last measured
+        int n_tiles = 0;             // tiles it carries this frame
+        std::array<int, 4> tiles{};  // a 2 x 2 block at most
+    };
+    // A set of tiles being built into one contact during the search.
+    struct Group {
+        int n = 0;
+        std::array<int, 4> tiles{};
+        int track = -1;  // index into tracks_, or -1 for a new contact
+    };
+
+    bool fits(const Group& g, int tile) const;      // one foot could carry g plus tile
+    double spread_ss(const Group& g, int tile) const;  // sum of F |c - mean|^2 with tile
+    bool bounded(const Group& g) const;             // g itself satisfies the bounds
+    void release_overreach();                       // tracks' tiles that broke the bounds
+    void group_free_tiles();                        // joins and new groups
+    void search(int depth);
+    double birth(const Group& g, bool lower_bound) const;  // cost of g as a new contact
+    double leaf_cost() const;
+    void associate();                               // new groups to tileless tracks
+    void hungarian(int n);
+    int add_track();
+    void publish();
+
     Geometry geometry_;
     ContactConfig config_;
     uint32_t next_id_ = 1;
     // Implementation state (preallocated at construction); the implementer may change it.
-    std::vector<Contact> live_;
-    std::vector<Contact> scratch_;
-    std::vector<int> missing_;
-    std::vector<int> labels_;
-    std::vector<int> work_;
+    std::vector<Track> tracks_;       // ordered by id
+    std::vector<Contact> live_;       // the published contacts
+    std::vector<double> force_;       // per tile, this frame (0 if not loaded)
+    std::vector<Point> centroid_;
+    std::vector<int> owner_;          // per tile: index into tracks_, or -1
+    std::vector<int> free_;           // loaded tiles nobody carries yet
+    std::vector<int> component_;      // one 8-connected component of free_
+    std::vector<uint8_t> mark_;
+    std::vector<Group> new_groups_;   // this frame's new contacts (observations)
+    // Search state for one component: candidate groups (the neighbouring tracks' first,
+    // then new ones), the current and best assignment of the component's tiles.
+    std::vector<Group> cand_;
+    std::vector<int> choice_, best_choice_;
+    std::vector<Point> near_;         // tracks without tiles near the component
+    int seeds_ = 0;
+    double best_cost_ = 0.0;
+    long nodes_ = 0;
+    bool found_ = false;
+    // Assignment (square, at most kAssignMax rows): costs, potentials, matching.
+    static constexpr int kAssignMax = 16;
+    std::vector<double> cost_;
+    std::vector<double> u_, v_, minv_;
+    std::vector<int> p_, way_;
+    std::vector<uint8_t> used_;
+    std::vector<int> tileless_;       // indices of tracks without tiles this frame
+    std::vector<int> match_;          // per new group: track index or -1
 };
 
 }  // namespace niw::floor

@@ -1,7 +1,9 @@
 // The data server's configurable discrete filters on raw force frames (seed section 1):
 // a spike (median) filter, per-sensor offset removal that re-zeroes a sensor while it is
 // unloaded, a one-pole low-pass, and a noise gate, applied in that order. Every stage is
-// switchable; a frame is filtered in place without allocation.
+// switchable; a frame is filtered in place without allocation. The low-pass is the
+// impulse-invariant one-pole y += (1 - exp(-2 pi fc / rate)) (x - y); the re-zero is the
+// same one-pole on the offset, run only while the sensor reads within a band of it.
 #pragma once
 
 #include <cstdint>
@@ -18,8 +20,15 @@ struct FilterConfig {
     double rezero_after_s = 0.5;   // ... for this long, counts as unloaded ...
     double rezero_tau_s = 2.0;     // ... and its offset follows its reading with this time constant
     double lowpass_hz = 0.0;       // one-pole low-pass cut-off (0 = off)
-    double gate_n = 0.5;           // values below this become 0 (0 = off)
+    double gate_n = 0.5;           // values within +-gate_n of 0 become 0 (0 = off)
 };
+
+// The longest median window (the history is preallocated for it, so that configure()
+// never allocates).
+inline constexpr int kMaxMedianWindow = 31;
+// A reading larger than this in magnitude is no force a floor sensor can carry: it is
+// treated as a dropped reading, like a non-finite one.
+inline constexpr float kMaxReadingN = 1e6f;
 
 // Why a configuration is refused, or nullptr when it is fine.
 const char* validate(const FilterConfig& config);
@@ -33,27 +42,40 @@ public:
     void configure(const FilterConfig& config);
     const FilterConfig& config() const { return config_; }
 
-    // Filters one frame in place (frame.size() == sensors()). Non-finite inputs are
-    // treated as a dropped reading of that sensor: its previous output is held.
+    // Filters one frame in place (frame.size() == sensors(), else std::invalid_argument).
+    // Non-finite inputs, and readings beyond kMaxReadingN, are treated as a dropped
+    // reading of that sensor: its previous output is held (0 before its first reading),
+    // its state does not move, and the value is counted. The output is always finite.
     void process(std::span<float> frame);
 
-    // Takes the next frame's raw readings as every sensor's offset (a manual tare).
+    // Takes the next frame's raw readings as every sensor's offset (a manual tare; a
+    // sensor whose next reading is dropped takes its first good one). Offsets start at 0.
     void rezero();
     std::span<const float> offsets() const { return offsets_; }
     int sensors() const { return static_cast<int>(offsets_.size()); }
     uint64_t nonfinite_values() const { return nonfinite_; }
+    uint64_t out_of_range_values() const { return out_of_range_; }
 
 private:
+    void prime(int sensor, float value);  // fills the sensor's median window with value
+    float median(int sensor) const;
+    void derive();                        // per-frame constants from config_
+
     FilterConfig config_;
     std::vector<float> offsets_;
-    std::vector<float> unloaded_s_;   // how long each sensor has looked unloaded
-    std::vector<float> history_;      // median window, sensors x window
+    std::vector<uint32_t> unloaded_frames_;  // how long each sensor has looked unloaded
+    std::vector<float> history_;             // median windows, sensors x kMaxMedianWindow
     std::vector<float> lowpass_;
     std::vector<float> last_out_;
+    std::vector<float> last_in_;             // last accepted reading, NaN before the first
+    std::vector<uint8_t> tare_pending_;
     int history_pos_ = 0;
-    int history_fill_ = 0;
-    bool rezero_next_ = false;
+    int window_ = 1;                         // median window the history is primed for
+    uint32_t rezero_after_frames_ = 0;
+    float rezero_alpha_ = 1.0f;
+    float lowpass_alpha_ = 1.0f;             // 1: off
     uint64_t nonfinite_ = 0;
+    uint64_t out_of_range_ = 0;
 };
 
 }  // namespace niw::floor

@@ -39,7 +39,8 @@ struct Geometry {
         return sensor_cols() * (2 * r + a) + (2 * c + b);
     }
     Point sensor_position(int index) const;
-    // The tile that holds (x, y), or -1 off the floor.
+    // The tile that holds (x, y), or -1 off the floor. Tiles are closed: a point on a
+    // shared edge goes to the tile above it in x or y; the floor's far edges are on it.
     int tile_at(Point p) const;
     Point tile_centre(int r, int c) const;
 };

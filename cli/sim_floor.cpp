@@ -1,0 +1,516 @@
+// niw sim floor: people on the NIW floor -> the 144 corner sensors' force frames, as CSV
+// with ground truth, or streamed as OSC over UDP in real time (CONTRACTS.md sections 1
+// and 4; issue 3). The physics is in dsp/include/niw/sim/floor_walker.hpp.
+#include <netdb.h>
+#include <sys/prctl.h>
+#include <sys/socket.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "common.hpp"
+#include "niw/floor/geometry.hpp"
+#include "niw/io/osc.hpp"
+#include "niw/io/text.hpp"
+#include "niw/sim/floor_walker.hpp"
+#include "verbs.hpp"
+
+namespace niw::cli {
+
+namespace {
+
+const char* const kHelp = R"(usage: niw sim floor [--script NAME] [options]
+
+Simulates people on the NIW floor (6 x 6 tiles of 0.3048 m, a force sensor under each
+tile corner: 144 sensors, CONTRACTS.md section 1) and writes the force frames the sensors
+read, with ground truth, or streams them over UDP in real time. Each foot is a sole of
+0.26 m x 0.10 m whose pressure rolls from heel to toe; it is integrated over each tile
+(5 mm grid) and each tile's force reaches its four corners by static equilibrium.
+Walking loads each foot with the double hump of gait (peaks ~1.1, valley ~0.75 body
+weight; stance 62% of a stride); standing carries exactly m g; crouch and jump follow
+F = m (g + z'') of the centre of mass. The same options and seed give the same frames.
+
+Scripts (--script NAME, default cross):
+  cross        walk straight across the middle along x, turn round 0.6 m beyond the
+               edge (four steps on the spot), walk back; repeated
+  diagonal     the same from corner to corner
+  turn         walk in to the middle, turn round there in four steps, walk out; repeated
+  stand        quiet standing with postural sway
+  one-foot     every 6 s: stand 1 s, shift the weight onto the left foot (0.5 s), lift
+               the right foot from 1.5 s to 5.5 s, put it down (0.5 s)
+  crouch       every 4.5 s from 1 s: down 0.25 m in 0.7 s, hold 0.6 s, up in 0.8 s; the
+               total force dips to ~0.7 then rises to ~1.3 m g going down, the reverse
+               coming up
+  jump         every 4 s from 1 s: a countermovement jump: push-off 0.85 s (dip to 0.4,
+               peak ~2.3 m g, rising onto the toes), flight 0.35 s (no force, contacts
+               0), landing (peak ~2.6 m g within 50 ms, forefoot first)
+  two-walkers  two people crossing in opposite directions on lanes 0.45 m apart; the
+               second has 0.8 x the mass, 1.06 x the cadence, 0.94 x the step length
+
+Walker:
+  --mass KG           body mass (default 70)
+  --cadence N         steps per minute, both feet (default 105)
+  --step-length M     heel strike to the other foot's heel strike (default 0.65)
+  --step-width M      between the feet's midlines when walking (default 0.12)
+  --stance-width M    the same when standing (default 0.20)
+  --variation X       step-to-step variation, 1 = placements ~8 mm, heading ~1.5 deg,
+                      timing ~1%; 0 = identical steps (default 1)
+  --lane Y            y of the cross and turn walks, midline of two-walkers (default the
+                      middle of the floor, 0.9144)
+  --at X,Y[,THETA]    where the standing scripts stand: midpoint between the feet and
+                      heading (default 0.762,0.9144,0: each foot within one tile)
+
+Sensors (each sensor's reading = exact force + offset + drift + noise):
+  --noise N           white Gaussian noise, standard deviation N per sensor and frame
+                      (default 0.5; the sum of 144 then has ~6 N rms, 0.9% of 70 kg)
+  --offset N          each sensor's zero offset, uniform in [-N, N] (default 2)
+  --drift N           each zero wanders by a sinusoid of amplitude up to N, period 60 to
+                      300 s, starting at 0 (default 1)
+  --clean             no noise, offsets or drift (--noise 0 --offset 0 --drift 0)
+
+Time:
+  --rate HZ           frames per second, up to 20000 (default 100)
+  --seconds S         length; frames at t = n / rate for t < S (default 10)
+  --seed N            noise, offsets, drift, sway and step variation (default 1)
+
+Output:
+  -o FRAMES.csv       frames t,s0,...,s143 in newtons (default stdout, unless --udp)
+  --truth FEET.csv    t,left_x,left_y,left_theta,left_contact,right_x,right_y,
+                      right_theta,right_contact per frame: each foot's sole midpoint and
+                      heading; contact 1 while it is in stance with part of its sole on
+                      the floor. With two-walkers, the first walker.
+  --truth2 FEET.csv   the second walker's feet, same columns (two-walkers only)
+  --centroids C.csv   t,foot,x,y,force: one row per foot and frame with force on the
+                      floor: its exact pressure centroid and force (the part of the sole
+                      on the floor; no sensor errors); foot 0 left, 1 right, 2 and 3 the
+                      second walker's left and right
+  --udp HOST[:PORT]   stream /niw/floor/frame (i frame number from 0, then 144 f) to
+                      HOST, port 9000 unless given, paced in real time against the
+                      monotonic clock (absolute deadlines n / rate); CSV outputs are
+                      written as well if asked for
+  --per-tile          with --udp: send 36 /niw/floor/tile messages per frame instead
+                      (i row, i col, 4 f in corner order 00, 01, 10, 11), rows then cols
+
+At the end one line on stderr: frames, and for --udp the datagrams sent, failed sends
+and the lateness of the sends against their deadlines (mean, max, and how many were
+later than one frame period).
+)";
+
+constexpr int kDefaultPort = 9000;
+
+struct Options {
+    sim::FloorSimParams sim;
+    std::string out, truth, truth2, centroids, udp_host;
+    int udp_port = kDefaultPort;
+    bool udp = false, per_tile = false;
+};
+
+double parse_finite(std::string_view opt, const std::string& v)
+{
+    const double x = parse_number(opt, v);
+    if (!std::isfinite(x)) throw UsageError{std::string(opt) + " must be a finite number, not '" + v + "'"};
+    return x;
+}
+
+sim::Pose parse_at(const std::string& v)
+{
+    double p[3] = {0, 0, 0};
+    std::size_t n = 0, start = 0;
+    while (true) {
+        const std::size_t comma = v.find(',', start);
+        if (n == 3) throw UsageError{"--at takes X,Y or X,Y,THETA, not '" + v + "'"};
+        p[n++] = parse_finite("--at", v.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+    }
+    if (n < 2) throw UsageError{"--at takes X,Y or X,Y,THETA, not '" + v + "'"};
+    return {p[0], p[1], p[2]};
+}
+
+void parse_udp(const std::string& v, Options& o)
+{
+    std::string host = v, port;
+    if (!v.empty() && v[0] == '[') {  // [IPv6]:PORT
+        const std::size_t close = v.find(']');
+        if (close == std::string::npos) throw UsageError{"--udp: no ']' in '" + v + "'"};
+        host = v.substr(1, close - 1);
+        if (close + 1 < v.size()) {
+            if (v[close + 1] != ':') throw UsageError{"--udp: expected HOST:PORT, not '" + v + "'"};
+            port = v.substr(close + 2);
+        }
+    } else if (const std::size_t colon = v.find(':'); colon != std::string::npos) {
+        if (v.find(':', colon + 1) != std::string::npos) throw UsageError{"--udp: write an IPv6 host as [HOST]:PORT"};
+        host = v.substr(0, colon);
+        port = v.substr(colon + 1);
+    }
+    if (host.empty()) throw UsageError{"--udp: no host in '" + v + "'"};
+    if (!port.empty() || v.find(':') != std::string::npos) {
+        const long p = parse_integer("--udp port", port);
+        if (p < 1 || p > 65535) throw UsageError{"--udp: port must be 1..65535, not '" + port + "'"};
+        o.udp_port = static_cast<int>(p);
+    }
+    o.udp_host = host;
+    o.udp = true;
+}
+
+Options parse(int argc, char** argv)
+{
+    Options o;
+    auto& w = o.sim.walker;
+    for (int i = 1; i < argc; ++i) {
+        std::string v;
+        const std::string a = argv[i];
+        if (take_option(argc, argv, i, "--script", v)) {
+            if (!sim::parse_script(v, o.sim.script))
+                throw UsageError{"unknown script '" + v +
+                                 "' (cross, diagonal, turn, stand, one-foot, crouch, jump, two-walkers)"};
+        } else if (take_option(argc, argv, i, "--mass", v)) {
+            w.mass_kg = parse_finite("--mass", v);
+        } else if (take_option(argc, argv, i, "--cadence", v)) {
+            w.cadence_steps_per_min = parse_finite("--cadence", v);
+        } else if (take_option(argc, argv, i, "--step-length", v)) {
+            w.step_length_m = parse_finite("--step-length", v);
+        } else if (take_option(argc, argv, i, "--step-width", v)) {
+            w.step_width_m = parse_finite("--step-width", v);
+        } else if (take_option(argc, argv, i, "--stance-width", v)) {
+            w.stance_width_m = parse_finite("--stance-width", v);
+        } else if (take_option(argc, argv, i, "--variation", v)) {
+            w.variation = parse_finite("--variation", v);
+        } else if (take_option(argc, argv, i, "--lane", v)) {
+            o.sim.lane = parse_finite("--lane", v);
+        } else if (take_option(argc, argv, i, "--at", v)) {
+            o.sim.at = parse_at(v);
+        } else if (take_option(argc, argv, i, "--noise", v)) {
+            o.sim.errors.noise_n = parse_finite("--noise", v);
+        } else if (take_option(argc, argv, i, "--offset", v)) {
+            o.sim.errors.offset_n = parse_finite("--offset", v);
+        } else if (take_option(argc, argv, i, "--drift", v)) {
+            o.sim.errors.drift_n = parse_finite("--drift", v);
+        } else if (a == "--clean") {
+            o.sim.errors = {0.0, 0.0, 0.0};
+        } else if (take_option(argc, argv, i, "--rate", v)) {
+            o.sim.rate_hz = parse_finite("--rate", v);
+            if (o.sim.rate_hz <= 0 || o.sim.rate_hz > 20000) throw UsageError{"--rate must be in (0, 20000] Hz, not '" + v + "'"};
+        } else if (take_option(argc, argv, i, "--seconds", v)) {
+            o.sim.seconds = parse_finite("--seconds", v);
+            if (o.sim.seconds <= 0 || o.sim.seconds > 86400) throw UsageError{"--seconds must be in (0, 86400], not '" + v + "'"};
+        } else if (take_option(argc, argv, i, "--seed", v)) {
+            const long s = parse_integer("--seed", v);
+            if (s < 0) throw UsageError{"--seed must be >= 0, not '" + v + "'"};
+            o.sim.seed = static_cast<std::uint64_t>(s);
+        } else if (take_option(argc, argv, i, "-o", v)) {
+            o.out = v;
+        } else if (take_option(argc, argv, i, "--truth", v)) {
+            o.truth = v;
+        } else if (take_option(argc, argv, i, "--truth2", v)) {
+            o.truth2 = v;
+        } else if (take_option(argc, argv, i, "--centroids", v)) {
+            o.centroids = v;
+        } else if (take_option(argc, argv, i, "--udp", v)) {
+            parse_udp(v, o);
+        } else if (a == "--per-tile") {
+            o.per_tile = true;
+        } else {
+            throw UsageError{"unknown option '" + io::printable(a) + "' (niw sim floor --help)"};
+        }
+    }
+    if (const char* why = sim::validate(w)) throw UsageError{why};
+    if (const char* why = sim::validate(o.sim.errors)) throw UsageError{why};
+    if (o.per_tile && !o.udp) throw UsageError{"--per-tile needs --udp"};
+    if (!o.truth2.empty() && o.sim.script != sim::FloorScript::two_walkers)
+        throw UsageError{"--truth2 is for --script two-walkers"};
+    if (!o.udp && o.out.empty()) o.out = "-";
+    int to_stdout = 0;
+    for (const std::string* p : {&o.out, &o.truth, &o.truth2, &o.centroids}) to_stdout += *p == "-";
+    if (to_stdout > 1) throw UsageError{"only one of -o, --truth, --truth2 and --centroids can be stdout"};
+    return o;
+}
+
+// --- CSV -------------------------------------------------------------------------------
+
+// A line being built with to_chars: the shortest text that reads back as the same float,
+// much cheaper than printf at 145 numbers a frame.
+class Line {
+public:
+    void clear() { n_ = 0; }
+    void put(float v)
+    {
+        auto r = std::to_chars(buf_ + n_, buf_ + sizeof buf_ - 2, v + 0.0f);  // no "-0"
+        n_ = static_cast<std::size_t>(r.ptr - buf_);
+    }
+    void put(double v)
+    {
+        auto r = std::to_chars(buf_ + n_, buf_ + sizeof buf_ - 2, v + 0.0);
+        n_ = static_cast<std::size_t>(r.ptr - buf_);
+    }
+    void fixed(double v, int decimals)
+    {
+        auto r = std::to_chars(buf_ + n_, buf_ + sizeof buf_ - 2, v + 0.0, std::chars_format::fixed, decimals);
+        n_ = static_cast<std::size_t>(r.ptr - buf_);
+    }
+    void put(int v)
+    {
+        auto r = std::to_chars(buf_ + n_, buf_ + sizeof buf_ - 2, v);
+        n_ = static_cast<std::size_t>(r.ptr - buf_);
+    }
+    void comma() { buf_[n_++] = ','; }
+    void write(std::FILE* f)
+    {
+        buf_[n_++] = '\n';
+        if (std::fwrite(buf_, 1, n_, f) != n_) throw std::runtime_error(std::string("write failed: ") + std::strerror(errno));
+        n_ = 0;
+    }
+
+private:
+    char buf_[8192];
+    std::size_t n_ = 0;
+};
+
+struct Outputs {
+    std::FILE* frames = nullptr;
+    std::FILE* truth = nullptr;
+    std::FILE* truth2 = nullptr;
+    std::FILE* centroids = nullptr;
+    Line line;
+
+    ~Outputs()
+    {
+        for (std::FILE* f : {frames, truth, truth2, centroids}) close_file(f);
+    }
+    // Everything reached its file (a full disk shows here, not as a short CSV).
+    void finish()
+    {
+        for (std::FILE* f : {frames, truth, truth2, centroids})
+            if (f && (std::fflush(f) != 0 || std::ferror(f)))
+                throw std::runtime_error(std::string("write failed: ") + std::strerror(errno));
+    }
+
+    void write_feet(std::FILE* f, double t, std::span<const sim::FootTruth> feet)
+    {
+        line.clear();
+        line.put(t);
+        for (const auto& foot : feet.first(2)) {
+            line.comma();
+            line.fixed(foot.pose.x_m, 6);
+            line.comma();
+            line.fixed(foot.pose.y_m, 6);
+            line.comma();
+            line.fixed(foot.pose.theta_rad, 6);
+            line.comma();
+            line.put(foot.contact ? 1 : 0);
+        }
+        line.write(f);
+    }
+
+    void write(const sim::FloorSimulator& sim, double t, std::span<const float> frame)
+    {
+        if (frames) {
+            line.clear();
+            line.put(t);
+            for (float v : frame) {
+                line.comma();
+                line.put(v);
+            }
+            line.write(frames);
+        }
+        const auto feet = sim.feet();
+        if (truth) write_feet(truth, t, feet.first(2));
+        if (truth2 && feet.size() >= 4) write_feet(truth2, t, feet.subspan(2, 2));
+        if (centroids)
+            for (std::size_t k = 0; k < feet.size(); ++k) {
+                if (!(feet[k].force_n > 0.0)) continue;
+                line.clear();
+                line.put(t);
+                line.comma();
+                line.put(static_cast<int>(k));
+                line.comma();
+                line.fixed(feet[k].centroid.x_m, 6);
+                line.comma();
+                line.fixed(feet[k].centroid.y_m, 6);
+                line.comma();
+                line.fixed(feet[k].force_n, 4);
+                line.write(centroids);
+            }
+    }
+};
+
+std::FILE* open_csv(const std::string& path, const std::string& header)
+{
+    if (path.empty()) return nullptr;
+    std::FILE* f = open_output(path);
+    std::fprintf(f, "%s\n", header.c_str());
+    return f;
+}
+
+// --- UDP -------------------------------------------------------------------------------
+
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_signal(int) { g_stop = 1; }
+
+class UdpSender {
+public:
+    UdpSender(const std::string& host, int port)
+    {
+        addrinfo hints{};
+        hints.ai_family = AF_UNSPEC;
+        hints.ai_socktype = SOCK_DGRAM;
+        addrinfo* res = nullptr;
+        const int rc = ::getaddrinfo(host.c_str(), std::to_string(port).c_str(), &hints, &res);
+        if (rc != 0 || !res) throw UsageError{"--udp: cannot resolve '" + host + "': " + ::gai_strerror(rc)};
+        fd_ = ::socket(res->ai_family, res->ai_socktype, res->ai_protocol);
+        if (fd_ < 0) {
+            ::freeaddrinfo(res);
+            throw std::runtime_error(std::string("cannot open a UDP socket: ") + std::strerror(errno));
+        }
+        std::memcpy(&addr_, res->ai_addr, res->ai_addrlen);
+        len_ = res->ai_addrlen;
+        ::freeaddrinfo(res);
+    }
+    ~UdpSender()
+    {
+        if (fd_ >= 0) ::close(fd_);
+    }
+    bool send(std::span<const uint8_t> b)
+    {
+        const ssize_t n = ::sendto(fd_, b.data(), b.size(), 0, reinterpret_cast<const sockaddr*>(&addr_), len_);
+        return n == static_cast<ssize_t>(b.size());
+    }
+
+private:
+    int fd_ = -1;
+    sockaddr_storage addr_{};
+    socklen_t len_ = 0;
+};
+
+std::int64_t now_ns()
+{
+    timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return static_cast<std::int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+void sleep_until_ns(std::int64_t t)
+{
+    timespec ts{static_cast<time_t>(t / 1000000000), static_cast<long>(t % 1000000000)};
+    while (!g_stop && clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    }
+}
+
+}  // namespace
+
+int sim_floor(int argc, char** argv)
+{
+    if (help_requested(argc, argv, kHelp)) return 0;
+    const Options o = parse(argc, argv);
+    const floor::Geometry g = floor::niw_floor();
+    std::optional<sim::FloorSimulator> made;
+    try {
+        made.emplace(g, o.sim);
+    } catch (const std::invalid_argument& e) {
+        throw UsageError{e.what()};
+    }
+    sim::FloorSimulator& sim = *made;
+
+    std::unique_ptr<UdpSender> udp;
+    if (o.udp) udp = std::make_unique<UdpSender>(o.udp_host, o.udp_port);
+
+    Outputs out;
+    std::string header = "t";
+    for (int i = 0; i < g.sensors(); ++i) header += ",s" + std::to_string(i);
+    const char* feet_header = "t,left_x,left_y,left_theta,left_contact,right_x,right_y,right_theta,right_contact";
+    out.frames = open_csv(o.out, header);
+    out.truth = open_csv(o.truth, feet_header);
+    out.truth2 = open_csv(o.truth2, feet_header);
+    out.centroids = open_csv(o.centroids, "t,foot,x,y,force");
+
+    std::vector<float> frame(static_cast<std::size_t>(g.sensors()));
+    const long frames = sim.frame_count();
+
+    if (!udp) {
+        for (long n = 0; n < frames; ++n) {
+            sim.frame(n, frame);
+            out.write(sim, sim.time_s(n), frame);
+        }
+        out.finish();
+        std::fprintf(stderr, "niw sim floor: frames=%ld script=%s rate=%g seconds=%g\n", frames,
+                     sim::script_name(o.sim.script), o.sim.rate_hz, o.sim.seconds);
+        return 0;
+    }
+
+    // Real time: frame n is computed ahead, then sent at start + n / rate (absolute
+    // deadlines, so lateness never accumulates). Timer slack down to 1 us: the default
+    // 50 us would be a twentieth of a period at 1 kHz.
+    ::prctl(PR_SET_TIMERSLACK, 1000UL, 0, 0, 0);
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    std::vector<uint8_t> packet(2048);
+    io::OscWriter w(packet);
+    const std::string frame_tags = "i" + std::string(static_cast<std::size_t>(g.sensors()), 'f');
+    long attempted = 0, sent_frames = 0, datagrams = 0, failed = 0, over_period = 0;
+    double late_sum_us = 0.0, late_max_us = 0.0;
+    const double period_ns = 1e9 / o.sim.rate_hz;
+    const std::int64_t start = now_ns() + 1000000;  // 1 ms to compute the first frame
+    for (long n = 0; n < frames && !g_stop; ++n) {
+        sim.frame(n, frame);
+        const std::int64_t deadline = start + static_cast<std::int64_t>(std::llround(static_cast<double>(n) * period_ns));
+        sleep_until_ns(deadline);
+        if (g_stop) break;
+        ++attempted;
+        bool ok = true;
+        if (!o.per_tile) {
+            w.clear();
+            w.begin_message("/niw/floor/frame", frame_tags);
+            w.add_int(static_cast<int32_t>(n));
+            for (float v : frame) w.add_float(v);
+            w.end_message();
+            ok = w.ok() && udp->send(w.bytes());
+            ++datagrams;
+            failed += !ok;
+        } else {
+            for (int r = 0; r < g.rows; ++r)
+                for (int c = 0; c < g.cols; ++c) {
+                    w.clear();
+                    w.begin_message("/niw/floor/tile", "iiffff");
+                    w.add_int(r);
+                    w.add_int(c);
+                    for (int k = 0; k < 4; ++k)
+                        w.add_float(frame[static_cast<std::size_t>(g.sensor_index(r, c, k >> 1, k & 1))]);
+                    w.end_message();
+                    const bool one = w.ok() && udp->send(w.bytes());
+                    ++datagrams;
+                    failed += !one;
+                    ok = ok && one;
+                }
+        }
+        const double late_us = static_cast<double>(now_ns() - deadline) / 1000.0;
+        late_sum_us += late_us;
+        late_max_us = std::max(late_max_us, late_us);
+        over_period += late_us * 1000.0 > period_ns;
+        sent_frames += ok;
+        out.write(sim, sim.time_s(n), frame);
+    }
+    out.finish();
+    std::fprintf(stderr,
+                 "niw sim floor: frames=%ld sent=%ld datagrams=%ld failed=%ld script=%s rate=%g seconds=%g "
+                 "late_mean_us=%.1f late_max_us=%.1f late_over_period=%ld%s\n",
+                 frames, sent_frames, datagrams, failed, sim::script_name(o.sim.script), o.sim.rate_hz,
+                 o.sim.seconds, late_sum_us / static_cast<double>(std::max(1L, attempted)), late_max_us, over_period,
+                 g_stop ? " (interrupted)" : "");
+    return g_stop ? 130 : 0;
+}
+
+}  // namespace niw::cli

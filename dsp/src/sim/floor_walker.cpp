@@ -1,0 +1,474 @@
+// Walkers for the floor simulator: the gait (footfalls, stance and swing, roll, vertical
+// force), the standing scripts (sway, one-foot stance, crouch, jump) and the paths of the
+// walking scripts.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "floor_random.hpp"
+#include "niw/sim/floor_walker.hpp"
+
+namespace niw::sim {
+
+namespace {
+
+using std::numbers::pi;
+
+double smoothstep(double a, double b, double x)
+{
+    if (x <= a) return 0.0;
+    if (x >= b) return 1.0;
+    const double u = (x - a) / (b - a);
+    return u * u * (3.0 - 2.0 * u);
+}
+
+// Minimum-jerk position profile on [0, 1] (zero velocity and acceleration at both ends),
+// the usual model of a voluntary point-to-point movement; and its second derivative.
+double min_jerk(double u)
+{
+    u = std::clamp(u, 0.0, 1.0);
+    return u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
+}
+double min_jerk_acc(double u)
+{
+    if (u <= 0.0 || u >= 1.0) return 0.0;
+    return u * (60.0 + u * (-180.0 + 120.0 * u));
+}
+
+// A raised cosine on [a, b], 1 at the middle, smooth at both ends.
+double hump(double x, double a, double b)
+{
+    if (!(x > a && x < b)) return 0.0;
+    return 0.5 * (1.0 - std::cos(2.0 * pi * (x - a) / (b - a)));
+}
+
+double wrap_angle(double a) { return std::remainder(a, 2.0 * pi); }
+
+SoleRoll mix(const SoleRoll& a, const SoleRoll& b, double w)
+{
+    return {a.heel + w * (b.heel - a.heel), a.mid + w * (b.mid - a.mid), a.fore + w * (b.fore - a.fore),
+            a.toe + w * (b.toe - a.toe), a.tilt + w * (b.tilt - a.tilt)};
+}
+
+// Moves the load of a roll towards the heel (balance > 0) or the forefoot (< 0), and tilts
+// it sideways: postural sway within one foot.
+SoleRoll swayed(SoleRoll r, double balance, double tilt)
+{
+    r.heel *= 1.0 + balance;
+    r.fore *= 1.0 - balance;
+    r.tilt = std::clamp(r.tilt + tilt, -0.8, 0.8);
+    return r;
+}
+
+// The double hump of one foot's vertical force over stance: the fundamental plus a third
+// harmonic (peaks near 22% and 78% of stance, valley at mid-stance).
+constexpr double kThirdHarmonic = 0.35;
+
+// Jump: countermovement dip of the push-off, in body weights below standing.
+constexpr double kJumpDip = 0.6;
+
+// The push-off of a countermovement jump over tau in [0, 1], in body weights: unweighting
+// (dip), then propulsion (peak), fading to zero at take-off. `gain` scales the propulsion.
+double push_off_bw(double tau, double gain)
+{
+    return (1.0 - kJumpDip * hump(tau, 0.0, 0.42) + gain * hump(tau, 0.30, 0.95)) * (1.0 - smoothstep(0.80, 1.0, tau));
+}
+// The landing after touch-down (t seconds): an impact peak within 50 ms, then a broader
+// absorption, back to standing by kJumpLanding.
+double landing_bw(double t, double gain)
+{
+    return smoothstep(0.0, 0.015, t) + gain * (hump(t, 0.0, 0.09) + 0.35 * hump(t, 0.05, timeline::kJumpLanding));
+}
+
+// Midpoint-rule integral of f over [a, b].
+template <class F>
+double integrate(F f, double a, double b, int n = 20000)
+{
+    const double h = (b - a) / n;
+    double s = 0.0;
+    for (int i = 0; i < n; ++i) s += f(a + (i + 0.5) * h);
+    return s * h;
+}
+
+constexpr int kSwaySignals = 5;
+
+}  // namespace
+
+SoleRoll gait_roll(double s)
+{
+    SoleRoll r;
+    r.heel = 1.0 - smoothstep(0.15, 0.55, s);                                     // heel off by mid-stance
+    r.mid = 0.3 * smoothstep(0.05, 0.30, s) * (1.0 - smoothstep(0.45, 0.75, s));  // foot flat
+    r.fore = smoothstep(0.20, 0.55, s) * (1.0 - 0.55 * smoothstep(0.80, 1.0, s));
+    r.toe = 0.9 * smoothstep(0.60, 0.98, s);                                      // push-off over the toes
+    return r;
+}
+
+SoleRoll standing_roll() { return {0.55, 0.10, 0.40, 0.08, 0.0}; }
+SoleRoll tiptoe_roll() { return {0.0, 0.05, 0.70, 0.50, 0.0}; }
+
+double gait_force_bw(double s, double stance_fraction)
+{
+    if (!(s >= 0.0 && s <= 1.0)) return 0.0;
+    // Two stances per stride carry m g T: 2 A Ts (2/pi)(1 + a3/3) = T.
+    const double a = 1.0 / (2.0 * stance_fraction * (2.0 / pi) * (1.0 + kThirdHarmonic / 3.0));
+    return a * (std::sin(pi * s) + kThirdHarmonic * std::sin(3.0 * pi * s));
+}
+
+const char* validate(const WalkerParams& p)
+{
+    auto in = [](double x, double lo, double hi) { return std::isfinite(x) && x >= lo && x <= hi; };
+    if (!in(p.mass_kg, 10.0, 300.0)) return "mass must be 10..300 kg";
+    if (!in(p.cadence_steps_per_min, 30.0, 200.0)) return "cadence must be 30..200 steps/min";
+    if (!in(p.step_length_m, 0.05, 1.2)) return "step length must be 0.05..1.2 m";
+    if (!in(p.step_width_m, 0.0, 0.5)) return "step width must be 0..0.5 m";
+    if (!in(p.stance_width_m, 0.0, 0.8)) return "stance width must be 0..0.8 m";
+    if (!in(p.stance_fraction, 0.5, 0.8)) return "stance fraction must be 0.5..0.8";
+    if (!in(p.toe_out_rad, -0.5, 0.8)) return "toe-out must be -0.5..0.8 rad";
+    if (!in(p.variation, 0.0, 3.0)) return "variation must be 0..3";
+    return nullptr;
+}
+
+namespace {
+constexpr struct {
+    FloorScript script;
+    const char* name;
+} kScripts[] = {
+    {FloorScript::cross, "cross"},       {FloorScript::diagonal, "diagonal"}, {FloorScript::turn, "turn"},
+    {FloorScript::stand, "stand"},       {FloorScript::one_foot, "one-foot"}, {FloorScript::crouch, "crouch"},
+    {FloorScript::jump, "jump"},         {FloorScript::two_walkers, "two-walkers"},
+};
+}  // namespace
+
+const char* script_name(FloorScript s)
+{
+    for (const auto& k : kScripts)
+        if (k.script == s) return k.name;
+    return "?";
+}
+
+bool parse_script(std::string_view name, FloorScript& out)
+{
+    for (const auto& k : kScripts)
+        if (name == k.name) {
+            out = k.script;
+            return true;
+        }
+    return false;
+}
+
+// --- walkers ---------------------------------------------------------------------------
+
+Walker::Walker(const WalkerParams& p, std::vector<Footfall> footfalls) : kind_(Kind::walk), params_(p)
+{
+    for (const Footfall& f : footfalls) falls_[f.side & 1].push_back(f);
+}
+
+Walker::Walker(Kind kind, const WalkerParams& p, const Pose& at, std::uint64_t seed) : kind_(kind), params_(p)
+{
+    if (kind == Kind::walk) throw std::invalid_argument("a walking walker needs footfalls");
+    const double c = std::cos(at.theta_rad), s = std::sin(at.theta_rad), half = p.stance_width_m / 2.0;
+    for (int side = 0; side < 2; ++side) {
+        const double sign = side == 0 ? 1.0 : -1.0;  // the left foot is on the walker's left
+        stand_feet_[side] = {at.x_m - sign * half * s, at.y_m + sign * half * c, at.theta_rad + sign * p.toe_out_rad};
+    }
+    // Quiet-standing sway has most of its power between 0.1 and 0.7 Hz.
+    for (int k = 0; k < kSwaySignals; ++k)
+        for (int j = 0; j < 3; ++j) {
+            sway_freq_[k][j] = 2.0 * pi * (0.1 + 0.6 * random::uniform01(seed, 100 + k, j));
+            sway_phase_[k][j] = 2.0 * pi * random::uniform01(seed, 200 + k, j);
+        }
+    using namespace timeline;
+    // The take-off velocity g Tf / 2 is the push-off's impulse per unit mass, and the
+    // landing must take it back: both gains solve those linear conditions.
+    const double need_push = kJumpFlight / (2.0 * kJumpPushOff);  // integral of (F/mg - 1) dtau
+    const double p0 = integrate([](double u) { return push_off_bw(u, 0.0) - 1.0; }, 0.0, 1.0);
+    const double p1 = integrate([](double u) { return push_off_bw(u, 1.0) - push_off_bw(u, 0.0); }, 0.0, 1.0);
+    push_gain_ = (need_push - p0) / p1;
+    const double need_land = kJumpFlight / 2.0;  // integral of (F/mg - 1) dt, seconds
+    const double l0 = integrate([](double t) { return landing_bw(t, 0.0) - 1.0; }, 0.0, kJumpLanding);
+    const double l1 = integrate([](double t) { return landing_bw(t, 1.0) - landing_bw(t, 0.0); }, 0.0, kJumpLanding);
+    landing_gain_ = (need_land - l0) / l1;
+}
+
+double Walker::sway(int k, double t) const
+{
+    double s = 0.0;
+    for (int j = 0; j < 3; ++j) s += std::sin(sway_freq_[k][j] * t + sway_phase_[k][j]);
+    return s / 3.0;
+}
+
+WalkerState Walker::state(double t_s) const { return kind_ == Kind::walk ? walk_state(t_s) : stand_state(t_s); }
+
+WalkerState Walker::walk_state(double t) const
+{
+    WalkerState out;
+    const double weight = params_.mass_kg * kGravity;
+    for (int side = 0; side < 2; ++side) {
+        FootState& f = out.feet[side];
+        const auto& falls = falls_[side];
+        if (falls.empty()) continue;
+        auto it = std::upper_bound(falls.begin(), falls.end(), t, [](double x, const Footfall& ff) { return x < ff.on_s; });
+        if (it == falls.begin()) {
+            f.pose = falls.front().pose;
+            continue;
+        }
+        const Footfall& cur = *(it - 1);
+        if (t < cur.off_s) {
+            const double s = (t - cur.on_s) / (cur.off_s - cur.on_s);
+            f.pose = cur.pose;
+            f.stance = true;
+            f.force_n = weight * gait_force_bw(s, params_.stance_fraction);
+            f.roll = gait_roll(s);
+        } else if (it != falls.end()) {
+            // Swing: the foot travels to its next footfall on a minimum-jerk path.
+            const Footfall& next = *it;
+            const double w = min_jerk((t - cur.off_s) / (next.on_s - cur.off_s));
+            f.pose.x_m = cur.pose.x_m + w * (next.pose.x_m - cur.pose.x_m);
+            f.pose.y_m = cur.pose.y_m + w * (next.pose.y_m - cur.pose.y_m);
+            f.pose.theta_rad = wrap_angle(cur.pose.theta_rad + w * wrap_angle(next.pose.theta_rad - cur.pose.theta_rad));
+        } else {
+            f.pose = cur.pose;
+        }
+    }
+    return out;
+}
+
+double Walker::body_force_n(double t) const
+{
+    using namespace timeline;
+    const double weight = params_.mass_kg * kGravity;
+    switch (kind_) {
+    case Kind::walk: {
+        const WalkerState s = walk_state(t);
+        return s.feet[0].force_n + s.feet[1].force_n;
+    }
+    case Kind::stand:
+    case Kind::one_foot:
+        return weight;
+    case Kind::crouch: {
+        // F = m (g + z''), z the centre of mass going down by the depth and back up.
+        const double tau = std::fmod(t, kCrouchPeriod) - kCrouchStart;
+        const double up = kCrouchDescent + kCrouchHold;
+        double acc = 0.0;
+        if (tau > 0.0 && tau < kCrouchDescent)
+            acc = -kCrouchDepth_m / (kCrouchDescent * kCrouchDescent) * min_jerk_acc(tau / kCrouchDescent);
+        else if (tau > up && tau < up + kCrouchAscent)
+            acc = kCrouchDepth_m / (kCrouchAscent * kCrouchAscent) * min_jerk_acc((tau - up) / kCrouchAscent);
+        return params_.mass_kg * (kGravity + acc);
+    }
+    case Kind::jump: {
+        const double tau = std::fmod(t, kJumpPeriod) - kJumpStart;
+        if (tau <= 0.0) return weight;
+        if (tau < kJumpPushOff) return weight * push_off_bw(tau / kJumpPushOff, push_gain_);
+        if (tau < kJumpPushOff + kJumpFlight) return 0.0;
+        if (tau < kJumpPushOff + kJumpFlight + kJumpLanding)
+            return weight * landing_bw(tau - kJumpPushOff - kJumpFlight, landing_gain_);
+        return weight;
+    }
+    }
+    return weight;
+}
+
+WalkerState Walker::stand_state(double t) const
+{
+    using namespace timeline;
+    WalkerState out;
+    double share = 0.5 + 0.03 * sway(0, t);  // of the load on the left foot
+    double balance = 0.2, tilt = 0.1;        // sway amplitudes within a foot
+    std::array<SoleRoll, 2> base = {standing_roll(), standing_roll()};
+    std::array<bool, 2> stance = {true, true};
+
+    switch (kind_) {
+    case Kind::one_foot: {
+        const double tau = std::fmod(t, kOneFootPeriod);
+        const double on_left = smoothstep(kOneFootShift, kOneFootShift + kOneFootShiftTime, tau) *
+                               (1.0 - smoothstep(kOneFootDown, kOneFootDown + kOneFootShiftTime, tau));
+        share = share + on_left * (1.0 - share);
+        // Balancing on one foot sways more, within that foot.
+        balance += 0.25 * on_left;
+        tilt += 0.3 * on_left;
+        stance[1] = !(tau >= kOneFootShift + kOneFootShiftTime && tau <= kOneFootDown);
+        break;
+    }
+    case Kind::crouch: {
+        const double tau = std::fmod(t, kCrouchPeriod) - kCrouchStart;
+        const double up = kCrouchDescent + kCrouchHold;
+        const double depth = tau < up ? min_jerk(tau / kCrouchDescent) : 1.0 - min_jerk((tau - up) / kCrouchAscent);
+        // Knees forward: the load moves a little towards the forefoot.
+        for (auto& r : base) r = swayed(r, -0.25 * depth, 0.0);
+        break;
+    }
+    case Kind::jump: {
+        const double tau = std::fmod(t, kJumpPeriod) - kJumpStart;
+        double toes = 0.0;
+        if (tau > 0.0 && tau < kJumpPushOff)
+            toes = smoothstep(0.55, 0.9, tau / kJumpPushOff);  // rising onto the toes before take-off
+        else if (tau >= kJumpPushOff + kJumpFlight)
+            toes = 1.0 - smoothstep(0.02, 0.15, tau - kJumpPushOff - kJumpFlight);  // forefoot first
+        else if (tau >= kJumpPushOff)
+            stance = {false, false};
+        for (auto& r : base) r = mix(r, tiptoe_roll(), toes);
+        break;
+    }
+    default:
+        break;
+    }
+
+    const double total = body_force_n(t);
+    const std::array<double, 2> part = {total * share, total - total * share};
+    for (int side = 0; side < 2; ++side) {
+        FootState& f = out.feet[side];
+        f.pose = stand_feet_[side];
+        f.stance = stance[side];
+        f.force_n = stance[side] ? part[side] : 0.0;
+        f.roll = swayed(base[side], balance * sway(1 + side, t), tilt * sway(3 + side, t));
+    }
+    return out;
+}
+
+// --- the scripts' paths ----------------------------------------------------------------
+
+namespace {
+
+// Lays footfalls along a path of body poses, one per step, sides alternating; step k's
+// heel strikes at t0 + k T_step (jittered), its toe leaves a stance later.
+class Planner {
+public:
+    Planner(const WalkerParams& p, std::uint64_t seed, Pose start, double t0)
+        : p_(p), seed_(seed), body_(start), t0_(t0), step_s_(60.0 / p.cadence_steps_per_min),
+          stance_s_(2.0 * step_s_ * p.stance_fraction)
+    {
+        place();
+    }
+
+    void walk(double distance)
+    {
+        const int n = std::max(1, static_cast<int>(std::ceil(distance / p_.step_length_m - 1e-9)));
+        const double step = distance / n;
+        for (int i = 0; i < n; ++i) {
+            body_.x_m += step * std::cos(body_.theta_rad);
+            body_.y_m += step * std::sin(body_.theta_rad);
+            place();
+        }
+    }
+    // Turning on the spot: each step turns the body by angle / steps.
+    void turn(double angle, int steps)
+    {
+        for (int i = 0; i < steps; ++i) {
+            body_.theta_rad = std::remainder(body_.theta_rad + angle / steps, 2.0 * pi);
+            place();
+        }
+    }
+    double end_s() const { return t0_ + k_ * step_s_; }
+    std::vector<Footfall> take() { return std::move(falls_); }
+
+private:
+    void place()
+    {
+        const int side = static_cast<int>(k_ % 2);
+        const double sign = side == 0 ? 1.0 : -1.0;
+        const double v = p_.variation;
+        auto g = [&](int j) { return random::gaussian(seed_, static_cast<std::uint64_t>(k_), j); };
+        // Step-to-step variation: ~8 mm of placement, 1.5 degrees of heading, 1% of timing.
+        const double along = 0.008 * v * g(0), across = sign * p_.step_width_m / 2.0 + 0.008 * v * g(1);
+        const double c = std::cos(body_.theta_rad), s = std::sin(body_.theta_rad);
+        Footfall f;
+        f.side = side;
+        f.pose.x_m = body_.x_m + along * c - across * s;
+        f.pose.y_m = body_.y_m + along * s + across * c;
+        f.pose.theta_rad = std::remainder(body_.theta_rad + sign * p_.toe_out_rad + 0.025 * v * g(2), 2.0 * pi);
+        f.on_s = t0_ + static_cast<double>(k_) * step_s_ + 0.01 * v * step_s_ * g(3);
+        f.off_s = f.on_s + stance_s_ * (1.0 + 0.01 * v * g(4));
+        falls_.push_back(f);
+        ++k_;
+    }
+
+    WalkerParams p_;
+    std::uint64_t seed_;
+    Pose body_;
+    double t0_, step_s_, stance_s_;
+    long k_ = 0;
+    std::vector<Footfall> falls_;
+};
+
+// Back and forth between two points: walk there, turn round on the spot in four steps,
+// walk back, turn round, until the footfalls cover `until_s`.
+Walker shuttle(const WalkerParams& p, std::uint64_t seed, Pose start, double distance, double t0, double until_s)
+{
+    Planner plan(p, seed, start, t0);
+    while (plan.end_s() < until_s) {
+        plan.walk(distance);
+        plan.turn(pi, 4);
+    }
+    return Walker(p, plan.take());
+}
+
+}  // namespace
+
+std::vector<Walker> make_walkers(FloorScript script, const WalkerParams& p, const floor::Geometry& g, double seconds,
+                                 std::uint64_t seed, std::optional<Pose> at, std::optional<double> lane)
+{
+    if (const char* why = validate(p)) throw std::invalid_argument(why);
+    if (!g.valid()) throw std::invalid_argument("invalid floor geometry");
+    if (!(std::isfinite(seconds) && seconds >= 0.0)) throw std::invalid_argument("seconds must be >= 0");
+    const double w = g.width_m(), d = g.depth_m();
+    // Walks start and turn 0.6 m beyond the floor's edges, out of its reach.
+    const double margin = 0.6;
+    const double y = lane.value_or(d / 2.0);
+    if (!std::isfinite(y)) throw std::invalid_argument("lane must be finite");
+    const double until = seconds + 3.0;
+    const double step_s = 60.0 / p.cadence_steps_per_min;
+    const std::uint64_t s0 = random::mix(seed, 1), s1 = random::mix(seed, 2);
+
+    Pose stand_at{(std::floor(g.cols / 2.0) - 0.5) * g.pitch_m, std::floor(g.rows / 2.0) * g.pitch_m, 0.0};
+    if (at) stand_at = *at;
+    if (!(std::isfinite(stand_at.x_m) && std::isfinite(stand_at.y_m) && std::isfinite(stand_at.theta_rad)))
+        throw std::invalid_argument("the standing place must be finite");
+
+    std::vector<Walker> out;
+    switch (script) {
+    case FloorScript::cross:
+        out.push_back(shuttle(p, s0, {-margin, y, 0.0}, w + 2.0 * margin, -step_s, until));
+        break;
+    case FloorScript::diagonal: {
+        const double k = margin / std::numbers::sqrt2;
+        out.push_back(shuttle(p, s0, {-k, -k * d / w, std::atan2(d, w)}, std::hypot(w + 2.0 * k, d + 2.0 * k * d / w),
+                              -step_s, until));
+        break;
+    }
+    case FloorScript::turn:
+        // In to the middle, turn round there, out again (and round, off the floor).
+        out.push_back(shuttle(p, s0, {-margin, y, 0.0}, w / 2.0 + margin, -step_s, until));
+        break;
+    case FloorScript::two_walkers: {
+        // Opposite directions on lanes 0.45 m apart; the second walker lighter, quicker
+        // and with shorter steps, half a step out of phase.
+        out.push_back(shuttle(p, s0, {-margin, y - 0.225, 0.0}, w + 2.0 * margin, -step_s, until));
+        WalkerParams q = p;
+        q.mass_kg = 0.8 * p.mass_kg;
+        q.cadence_steps_per_min = std::min(200.0, 1.06 * p.cadence_steps_per_min);
+        q.step_length_m = 0.94 * p.step_length_m;
+        const double q_step_s = 60.0 / q.cadence_steps_per_min;
+        out.push_back(shuttle(q, s1, {w + margin, y + 0.225, pi}, w + 2.0 * margin, -1.5 * q_step_s, until));
+        break;
+    }
+    case FloorScript::stand:
+        out.emplace_back(Walker::Kind::stand, p, stand_at, s0);
+        break;
+    case FloorScript::one_foot:
+        out.emplace_back(Walker::Kind::one_foot, p, stand_at, s0);
+        break;
+    case FloorScript::crouch:
+        out.emplace_back(Walker::Kind::crouch, p, stand_at, s0);
+        break;
+    case FloorScript::jump:
+        out.emplace_back(Walker::Kind::jump, p, stand_at, s0);
+        break;
+    }
+    return out;
+}
+
+}  // namespace niw::sim
