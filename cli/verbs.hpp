@@ -7,5 +7,6 @@ namespace niw::cli {
 int fsr_decode(int argc, char** argv);  // niw fsr decode
 int sim_shoe(int argc, char** argv);    // niw sim shoe
 int sim_floor(int argc, char** argv);   // niw sim floor
+int contacts(int argc, char** argv);    // niw contacts
 
 }  // namespace niw::cli

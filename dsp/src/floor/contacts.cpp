@@ -28,6 +28,8 @@ const char* validate(const ContactConfig& c)
         return "max_missing_frames must be 0 to 100000";
     if (!finite_above(c.foot_m, 0.0)) return "foot_m must be a distance > 0";
     if (!finite_above(c.foot_radius_m, 0.0)) return "foot_radius_m must be a distance > 0";
+    if (!finite_above(c.birth_radius_m, 0.0)) return "birth_radius_m must be a distance > 0";
+    if (c.grow_frames < 0 || c.grow_frames > 100000) return "grow_frames must be 0 to 100000";
     return nullptr;
 }
 
@@ -71,6 +73,12 @@ void ContactTracker::configure(const ContactConfig& config)
 
 std::span<const Contact> ContactTracker::contacts() const { return live_; }
 
+void ContactTracker::resume_ids(uint32_t next)
+{
+    if (next == 0 || next >= kIdLimit) throw std::invalid_argument("ids run from 1 to 2^24 - 1");
+    next_id_ = next;
+}
+
 void ContactTracker::clear()
 {
     tracks_.clear();
@@ -101,9 +109,24 @@ double ContactTracker::spread_ss(const Group& g, int tile) const
     return ss;
 }
 
+// A foot in stance stays where it landed: the tiles it loads all come within its first
+// moments (heel strike to foot flat), and later only the toes may reach a tile, ahead of
+// the pressure's roll from heel to toe. A tile loaded beside an older contact elsewhere
+// (behind it, or beside a foot standing still) is another foot landing.
+bool ContactTracker::may_grow(const Track& tr, int tile) const
+{
+    if (tr.age < config_.grow_frames) return true;
+    const Point c = centroid_[static_cast<std::size_t>(tile)];
+    const double rx = tr.position.x_m - tr.origin.x_m, ry = tr.position.y_m - tr.origin.y_m;
+    constexpr double kRolled_m = 0.03;  // clearly rolling, not swaying
+    if (std::hypot(rx, ry) < kRolled_m) return false;
+    return (c.x_m - tr.position.x_m) * rx + (c.y_m - tr.position.y_m) * ry > 0.0;
+}
+
 bool ContactTracker::fits(const Group& g, int tile) const
 {
     if (g.n >= 4) return false;
+    if (g.track >= 0 && !may_grow(tracks_[static_cast<std::size_t>(g.track)], tile)) return false;
     const int cols = geometry_.cols;
     const int r = tile / cols, c = tile % cols;
     const Point p = centroid_[static_cast<std::size_t>(tile)];
@@ -115,8 +138,9 @@ bool ContactTracker::fits(const Group& g, int tile) const
         if (distance(centroid_[static_cast<std::size_t>(t)], p) > config_.foot_m) return false;
         f += force_[static_cast<std::size_t>(t)];
     }
-    const double r2 = config_.foot_radius_m * config_.foot_radius_m;
-    return spread_ss(g, tile) <= r2 * f;
+    // A new group near a contact that lost its tiles may be that foot back (a dropout).
+    const double radius = g.track >= 0 || !near_.empty() ? config_.foot_radius_m : config_.birth_radius_m;
+    return spread_ss(g, tile) <= radius * radius * f;
 }
 
 bool ContactTracker::bounded(const Group& g) const
@@ -526,6 +550,7 @@ void ContactTracker::associate()
         if (tr.n_tiles > 0) {
             tr.position = centroid_of(tr.tiles.data(), tr.n_tiles, tr.force_n);
             tr.missing = 0;
+            if (tr.age < 1000000) ++tr.age;
         } else {
             ++tr.missing;
         }
@@ -539,7 +564,9 @@ void ContactTracker::associate()
         tr.n_tiles = g.n;
         tr.tiles = g.tiles;
         tr.position = centroid_of(g.tiles.data(), g.n, tr.force_n);
+        tr.origin = tr.position;
         tr.missing = 0;
+        tr.age = 0;
     }
 }
 
@@ -553,9 +580,16 @@ int ContactTracker::add_track()
                 oldest = k;
         tracks_.erase(tracks_.begin() + static_cast<long>(oldest));
     }
+    // Past 2^24 ids (months of continuous use) the count starts again at 1, passing over
+    // the ids still held (a chair leg that has stood there since the start).
+    const auto held = [&](uint32_t id) {
+        for (const Track& t : tracks_)
+            if (t.id == id) return true;
+        return false;
+    };
+    while (held(next_id_)) next_id_ = next_id_ + 1 >= kIdLimit ? 1 : next_id_ + 1;
     Track tr;
     tr.id = next_id_;
-    // Past 2^24 ids (months of continuous use) the count starts again at 1.
     next_id_ = next_id_ + 1 >= kIdLimit ? 1 : next_id_ + 1;
     tracks_.push_back(tr);
     return static_cast<int>(tracks_.size()) - 1;

@@ -51,3 +51,25 @@ def parse_packet(data):
             out += parse_packet(data[pos:pos + size]); pos += size
         return out
     return [parse_message(data)]
+
+
+def _pad(b):
+    return b + b"\0" * (4 - len(b) % 4)
+
+
+def message(address, tags, *args):
+    """Encodes one OSC message: tags such as "iff" (i int32, f float32, s string); a float
+    may be NaN or infinite (a sensor's bad value)."""
+    out = _pad(address.encode("ascii")) + _pad(("," + tags).encode("ascii"))
+    if len(tags) != len(args):
+        raise ValueError("one type tag per argument")
+    for t, a in zip(tags, args):
+        if t == "i":
+            out += struct.pack(">i", a)
+        elif t == "f":
+            out += struct.pack(">f", a)
+        elif t == "s":
+            out += _pad(a.encode("ascii"))
+        else:
+            raise ValueError(f"unsupported type tag {t!r}")
+    return out

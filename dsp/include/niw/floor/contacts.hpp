@@ -41,6 +41,10 @@ struct ContactConfig {
     int max_missing_frames = 2;      // frames a contact may vanish and keep its id
     double foot_m = 0.25;            // farthest apart two tile centroids of one contact may be
     double foot_radius_m = 0.09;     // largest force-weighted spread (rms) of one contact's tiles
+    double birth_radius_m = 0.05;    // the same for tiles loaded together with no contact near:
+                                     // two feet put down at once side by side are two contacts
+    int grow_frames = 30;            // frames after its landing a contact may take new tiles
+                                     // anywhere; later only ahead of its roll (the toes)
     bool hold_missing = false;       // report a missing contact (force 0, at its last position)
                                      // until it is dropped, so that its id stays alive
 };
@@ -62,6 +66,10 @@ public:
     // Forgets every contact; ids keep counting up (never reused within a run).
     void clear();
     uint32_t next_id() const { return next_id_; }
+    // Continues the numbering at `next` (1 to 2^24 - 1), e.g. where a data server that
+    // restarted left off, so that its clients never see an id again. Throws
+    // std::invalid_argument outside that range.
+    void resume_ids(uint32_t next);
 
 private:
     struct Track {
@@ -70,6 +78,8 @@ private:
         double force_n = 0.0;
         int missing = 0;             // frames since last measured
         int n_tiles = 0;             // tiles it carries this frame
+        int age = 0;                 // frames since it landed
+        Point origin;                // where it landed
         std::array<int, 4> tiles{};  // a 2 x 2 block at most
     };
     // A set of tiles being built into one contact during the search.
@@ -80,6 +90,7 @@ private:
     };
 
     bool fits(const Group& g, int tile) const;      // one foot could carry g plus tile
+    bool may_grow(const Track& tr, int tile) const; // its foot could reach that tile now
     double spread_ss(const Group& g, int tile) const;  // sum of F |c - mean|^2 with tile
     bool bounded(const Group& g) const;             // g itself satisfies the bounds
     void release_overreach();                       // tracks' tiles that broke the bounds
