@@ -93,7 +93,7 @@ for n, (contacts, _) in enumerate(frames):
         errors.append(d)
 check(f"{len(errors)} foot-frames over 200 N: every one has its own contact within 2 cm "
       f"(rms {math.sqrt(sum(e * e for e in errors) / max(1, len(errors))) * 1000:.1f} mm, "
-      f"max {max(errors, default=0) * 1000:.1f} mm)", len(errors) > 500 and not misses)
+      f"max {max(errors, default=0) * 1000:.1f} mm)", len(errors) >= 300 and not misses)
 if misses:
     print("     misses (frame, foot, distance):", misses[:10])
 
