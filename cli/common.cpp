@@ -55,6 +55,15 @@ bool take_option(int argc, char** argv, int& i, std::string_view option, std::st
     return true;
 }
 
+void take_input(std::string_view verb, const std::string& arg, std::string& in, bool& have_in)
+{
+    if (arg.size() > 1 && arg[0] == '-')
+        throw UsageError{"unknown option '" + arg + "' (niw " + std::string(verb) + " --help)"};
+    if (have_in) throw UsageError{"one input only ('" + in + "' and '" + arg + "')"};
+    in = arg;
+    have_in = true;
+}
+
 bool help_requested(int argc, char** argv, const char* usage)
 {
     for (int i = 1; i < argc; ++i)

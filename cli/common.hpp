@@ -25,6 +25,10 @@ long parse_integer(std::string_view option, std::string_view text);
 // True when argv[i] is OPTION; then `value` takes argv[++i] (throws if missing).
 bool take_option(int argc, char** argv, int& i, std::string_view option, std::string& value);
 
+// What is left after a verb's options: `arg` is its one input (`-` is stdin), else an
+// unknown option or a second input throws UsageError naming it ("niw VERB --help").
+void take_input(std::string_view verb, const std::string& arg, std::string& in, bool& have_in);
+
 // True (after printing `usage` to stdout) when any argument is --help or -h.
 bool help_requested(int argc, char** argv, const char* usage);
 

@@ -104,13 +104,8 @@ Options parse(int argc, char** argv)
             o.tracker.max_missing_frames = static_cast<int>(n);
         } else if (take_option(argc, argv, i, "-o", v)) {
             o.out = v;
-        } else if (a.size() > 1 && a[0] == '-') {
-            throw UsageError{"unknown option '" + a + "' (niw contacts --help)"};
-        } else if (have_in) {
-            throw UsageError{"one input only ('" + o.in + "' and '" + a + "')"};
         } else {
-            o.in = a;
-            have_in = true;
+            take_input("contacts", a, o.in, have_in);
         }
     }
     if (!have_in) throw UsageError{"no input: give a frames CSV, or - for stdin"};

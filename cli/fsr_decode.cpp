@@ -120,13 +120,8 @@ Options parse(int argc, char** argv)
                 throw UsageError{"--seconds: '" + v + "' is not a positive duration"};
         } else if (take_option(argc, argv, i, "-o", v)) {
             o.out = v;
-        } else if (a.size() > 1 && a[0] == '-') {
-            throw UsageError{"unknown option '" + a + "' (niw fsr decode --help)"};
-        } else if (have_in) {
-            throw UsageError{"one input only ('" + o.in + "' and '" + a + "')"};
         } else {
-            o.in = a;
-            have_in = true;
+            take_input("fsr decode", a, o.in, have_in);
         }
     }
     if (!have_in) throw UsageError{"no input: give a file, - for stdin, or a serial device"};
