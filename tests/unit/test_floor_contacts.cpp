@@ -285,6 +285,27 @@ TEST(FloorContacts, LiftedFootComesBackWithANewId)
     EXPECT_EQ(v.ids, 4);
 }
 
+TEST(FloorContacts, TurningOnTheSpotOverMoreSeeds)
+{
+    // Turning on the spot, the feet share tiles: one lifts off while the other's toes
+    // press its tile (see LiftingFootHandsItsTileToTheOtherFootsToes).
+    for (uint64_t seed = 7; seed <= 30; ++seed) {
+        const std::string what = "turn seed " + std::to_string(seed);
+        expect_good(run_chain(walk(FloorScript::turn, 8.0, seed)), what.c_str(), 6);
+    }
+}
+
+TEST(FloorContacts, LiftedFootOverSeeds)
+{
+    // A foot unloading slowly beside the other keeps its own tile to the end.
+    for (uint64_t seed = 2; seed <= 10; ++seed) {
+        const Verdict v = judge(run_chain(walk(FloorScript::one_foot, 13.0, seed)));
+        EXPECT_EQ(v.failures, "") << "seed " << seed;
+        EXPECT_EQ(v.stances_checked, 4) << "seed " << seed;
+        EXPECT_EQ(v.ids, 4) << "seed " << seed;
+    }
+}
+
 // --- synthetic frames -------------------------------------------------------------------------
 
 namespace {
@@ -534,6 +555,92 @@ TEST(FloorContacts, FootOnFourTilesIsOneContactAtItsCentroid)
             if (theta == 0.8) {
                 EXPECT_EQ(loaded, 4) << "cop " << cop;
             }
+        }
+    }
+}
+
+namespace {
+
+Foot point_at(double x, double y, double force)
+{
+    Foot f = foot_at(x, y, force);
+    f.footprint = false;
+    return f;
+}
+
+}  // namespace
+
+TEST(FloorContacts, LiftingFootHandsItsTileToTheOtherFootsToes)
+{
+    // Turning on the spot: foot 0's toes on tile (3,2), foot 1 on tile (3,3) beside it.
+    // Foot 0 lifts off while foot 1's toes press tile (3,2) too, so that tile never
+    // unloads; once foot 0 is gone, the tile is foot 1's and foot 0's id is over.
+    Synth s;
+    ContactTracker t(kFloor, {});
+    const Point toe0{0.78, 1.05}, heel1{1.00, 1.05}, toes1{0.88, 1.05};
+    ASSERT_EQ(kFloor.tile_at(toe0), kFloor.tile_index(3, 2));
+    ASSERT_EQ(kFloor.tile_at(toes1), kFloor.tile_index(3, 2));
+    ASSERT_EQ(kFloor.tile_at(heel1), kFloor.tile_index(3, 3));
+    for (int n = 0; n < 40; ++n) {
+        const Foot f[] = {point_at(toe0.x_m, toe0.y_m, 600.0)};
+        ASSERT_EQ(t.update(s.of(f)).size(), 1u);
+    }
+    const uint32_t id0 = t.contacts()[0].id;
+    for (int n = 1; n <= 5; ++n) {
+        const Foot f[] = {point_at(toe0.x_m, toe0.y_m, 600.0), point_at(heel1.x_m, heel1.y_m, 120.0 * n)};
+        ASSERT_EQ(t.update(s.of(f)).size(), 2u) << "landing frame " << n;
+    }
+    uint32_t id1 = 0;
+    for (const Contact& c : t.contacts())
+        if (c.id != id0) id1 = c.id;
+    ASSERT_NE(id1, 0u);
+    for (int n = 1; n <= 12; ++n) {
+        const double f0 = std::max(0.0, 600.0 * (1.0 - n / 8.0)), toes = std::min(8.0 * n, 80.0);
+        const Foot f[] = {point_at(toe0.x_m, toe0.y_m, f0), point_at(heel1.x_m, heel1.y_m, 600.0),
+                          point_at(toes1.x_m, toes1.y_m, toes)};
+        const auto live = t.update(s.of(f));
+        if (f0 > 0.0) {
+            ASSERT_EQ(live.size(), 2u) << "frame " << n;
+            continue;
+        }
+        ASSERT_EQ(live.size(), 1u) << "frame " << n << ": foot 0 has gone";
+        EXPECT_EQ(live[0].id, id1) << "frame " << n;
+        EXPECT_EQ(live[0].tiles, 2) << "frame " << n;
+        EXPECT_NEAR(live[0].force_n, 600.0 + toes, 0.01);
+        EXPECT_NEAR(live[0].position.x_m, (600.0 * heel1.x_m + toes * toes1.x_m) / (600.0 + toes), 1e-4);
+        EXPECT_NEAR(live[0].position.y_m, heel1.y_m, 1e-4);
+    }
+}
+
+TEST(FloorContacts, FootUnloadingBesideAnotherKeepsItsTile)
+{
+    // The same feet without the toes: foot 0 unloads slowly (a weight shift, then lifted)
+    // beside foot 1. Its tile stays its own until it carries nothing.
+    Synth s;
+    ContactTracker t(kFloor, {});
+    const Point toe0{0.78, 1.05}, heel1{1.00, 1.05};
+    for (int n = 0; n < 40; ++n) {
+        const Foot f[] = {point_at(toe0.x_m, toe0.y_m, 600.0)};
+        t.update(s.of(f));
+    }
+    const uint32_t id0 = t.contacts()[0].id;
+    for (int n = 1; n <= 5; ++n) {
+        const Foot f[] = {point_at(toe0.x_m, toe0.y_m, 600.0), point_at(heel1.x_m, heel1.y_m, 120.0 * n)};
+        t.update(s.of(f));
+    }
+    ASSERT_EQ(t.contacts().size(), 2u);
+    for (int k = 1; k <= 61; ++k) {
+        const double f0 = std::max(0.0, 605.0 - 10.0 * k);  // never at the threshold itself
+        const Foot f[] = {point_at(toe0.x_m, toe0.y_m, f0), point_at(heel1.x_m, heel1.y_m, 1200.0 - f0)};
+        const auto live = t.update(s.of(f));
+        const bool on = f0 >= t.config().tile_threshold_n;
+        ASSERT_EQ(live.size(), on ? 2u : 1u) << "foot 0 at " << f0 << " N";
+        for (const Contact& c : live) {
+            const bool is0 = c.id == id0;
+            EXPECT_TRUE(on || !is0) << "foot 0 at " << f0 << " N";
+            EXPECT_EQ(c.tiles, 1) << "foot 0 at " << f0 << " N";
+            EXPECT_NEAR(c.position.x_m, is0 ? toe0.x_m : heel1.x_m, 1e-4) << "foot 0 at " << f0 << " N";
+            EXPECT_NEAR(c.force_n, is0 ? f0 : 1200.0 - f0, 0.01) << "foot 0 at " << f0 << " N";
         }
     }
 }

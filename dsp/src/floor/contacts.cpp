@@ -45,6 +45,8 @@ ContactTracker::ContactTracker(const Geometry& g, const ContactConfig& config) :
     force_.assign(tiles, 0.0);
     centroid_.assign(tiles, Point{});
     owner_.assign(tiles, -1);
+    last_centroid_.assign(tiles, Point{});
+    last_loaded_.assign(tiles, 0);
     free_.reserve(tiles);
     component_.reserve(tiles);
     mark_.assign(tiles, 0);
@@ -125,8 +127,15 @@ bool ContactTracker::may_grow(const Track& tr, int tile) const
 
 bool ContactTracker::fits(const Group& g, int tile) const
 {
-    if (g.n >= 4) return false;
     if (g.track >= 0 && !may_grow(tracks_[static_cast<std::size_t>(g.track)], tile)) return false;
+    // A new group near a contact that lost its tiles may be that foot back (a dropout).
+    const double radius = g.track >= 0 || !near_.empty() ? config_.foot_radius_m : config_.birth_radius_m;
+    return one_foot(g, tile, radius);
+}
+
+bool ContactTracker::one_foot(const Group& g, int tile, double radius) const
+{
+    if (g.n >= 4) return false;
     const int cols = geometry_.cols;
     const int r = tile / cols, c = tile % cols;
     const Point p = centroid_[static_cast<std::size_t>(tile)];
@@ -138,8 +147,6 @@ bool ContactTracker::fits(const Group& g, int tile) const
         if (distance(centroid_[static_cast<std::size_t>(t)], p) > config_.foot_m) return false;
         f += force_[static_cast<std::size_t>(t)];
     }
-    // A new group near a contact that lost its tiles may be that foot back (a dropout).
-    const double radius = g.track >= 0 || !near_.empty() ? config_.foot_radius_m : config_.birth_radius_m;
     return spread_ss(g, tile) <= radius * radius * f;
 }
 
@@ -165,6 +172,80 @@ bool ContactTracker::bounded(const Group& g) const
     double f = 0.0;
     for (int j = 0; j < g.n; ++j) f += force_[static_cast<std::size_t>(g.tiles[static_cast<std::size_t>(j)])];
     return spread_ss(g, -1) <= config_.foot_radius_m * config_.foot_radius_m * f;
+}
+
+void ContactTracker::release_handovers()
+{
+    // A foot lifting off while the other foot's toes press the same tile (turning on the
+    // spot): the tile's load never drops below the threshold, so it would stay with the
+    // lifting foot's contact, which would then follow the other foot's toes. The sign: the
+    // contact is almost gone (a small part of its peak) and its tile's centroid jumps
+    // towards the other foot's contact beside it (from one foot's toes to the other's;
+    // a foot rolling or unloading moves it by millimetres a frame). Such a tile goes to
+    // that contact if one foot could carry them together; the lifting contact, left
+    // without tiles, goes as a missing one does.
+    constexpr double kLifting = 0.15;  // of its peak: the contact is lifting off
+    // A tile's centroid moving farther in one frame; the noise on it goes as 1 / force
+    // (a few cm at 20 N with the sensors' noise), hence the second term.
+    constexpr double kJump_m = 0.02, kJumpNoise_Nm = 0.7;
+    constexpr double kToward = 0.5;    // cosine of the jump's angle to the other contact
+    for (Track& tr : tracks_) {
+        tr.load_n = 0.0;
+        for (int j = 0; j < tr.n_tiles; ++j)
+            tr.load_n += force_[static_cast<std::size_t>(tr.tiles[static_cast<std::size_t>(j)])];
+    }
+    const auto lifting = [&](const Track& tr) { return tr.load_n < kLifting * tr.peak_n; };
+    const int rows = geometry_.rows, cols = geometry_.cols;
+    for (std::size_t k = 0; k < tracks_.size(); ++k) {
+        Track& tr = tracks_[k];
+        if (tr.n_tiles == 0 || !lifting(tr)) continue;
+        int n = 0;
+        for (int j = 0; j < tr.n_tiles; ++j) {
+            const int t = tr.tiles[static_cast<std::size_t>(j)];
+            const auto T = static_cast<std::size_t>(t);
+            const Point now = centroid_[T], was = last_centroid_[T];
+            const double jump = distance(now, was);
+            int to = -1;
+            if (last_loaded_[T] && jump > std::max(kJump_m, kJumpNoise_Nm / force_[T])) {
+                // The contact beside it, not lifting itself, that the tile moved towards
+                // and that would spread least with it.
+                double best = 0.0;
+                const int r = t / cols, c = t % cols;
+                for (int dr = -1; dr <= 1; ++dr)
+                    for (int dc = -1; dc <= 1; ++dc) {
+                        const int rr = r + dr, cc = c + dc;
+                        if (rr < 0 || cc < 0 || rr >= rows || cc >= cols) continue;
+                        const int o = owner_[static_cast<std::size_t>(rr * cols + cc)];
+                        if (o < 0 || o == static_cast<int>(k) || o == to) continue;
+                        const Track& other = tracks_[static_cast<std::size_t>(o)];
+                        if (lifting(other) || other.load_n <= tr.load_n) continue;
+                        const Point at = other.position;
+                        const double toward =
+                            (now.x_m - was.x_m) * (at.x_m - was.x_m) + (now.y_m - was.y_m) * (at.y_m - was.y_m);
+                        if (!(toward > kToward * jump * distance(at, was))) continue;
+                        // Not a newly loaded tile (no foot landing), so no may_grow().
+                        Group g;
+                        g.n = other.n_tiles;
+                        g.tiles = other.tiles;
+                        if (!one_foot(g, t, config_.foot_radius_m)) continue;
+                        const double inc = spread_ss(g, t) - spread_ss(g, -1);
+                        if (to < 0 || inc < best) {
+                            to = o;
+                            best = inc;
+                        }
+                    }
+            }
+            if (to < 0) {
+                tr.tiles[static_cast<std::size_t>(n++)] = t;
+                continue;
+            }
+            Track& other = tracks_[static_cast<std::size_t>(to)];
+            other.tiles[static_cast<std::size_t>(other.n_tiles++)] = t;
+            other.load_n += force_[T];
+            owner_[T] = to;
+        }
+        tr.n_tiles = n;
+    }
 }
 
 void ContactTracker::release_overreach()
@@ -550,6 +631,7 @@ void ContactTracker::associate()
         if (tr.n_tiles > 0) {
             tr.position = centroid_of(tr.tiles.data(), tr.n_tiles, tr.force_n);
             tr.missing = 0;
+            tr.peak_n = std::max(tr.peak_n, tr.force_n);
             if (tr.age < 1000000) ++tr.age;
         } else {
             ++tr.missing;
@@ -565,6 +647,7 @@ void ContactTracker::associate()
         tr.tiles = g.tiles;
         tr.position = centroid_of(g.tiles.data(), g.n, tr.force_n);
         tr.origin = tr.position;
+        tr.peak_n = tr.force_n;
         tr.missing = 0;
         tr.age = 0;
     }
@@ -634,10 +717,15 @@ std::span<const Contact> ContactTracker::update(const Features& features)
             }
         tr.n_tiles = n;
     }
+    release_handovers();
     release_overreach();
     group_free_tiles();
     associate();
     publish();
+    for (std::size_t t = 0; t < force_.size(); ++t) {
+        last_loaded_[t] = force_[t] > 0.0;
+        last_centroid_[t] = centroid_[t];
+    }
     return live_;
 }
 

@@ -14,7 +14,9 @@
 // tile stays with the contact that loaded it (a foot on the floor does not jump), a newly
 // loaded tile joins a neighbouring contact if the bounds still hold, and the rest form the
 // fewest new contacts that satisfy them; those are matched to the contacts that lost their
-// tiles by an optimal gated assignment (Hungarian algorithm).
+// tiles by an optimal gated assignment (Hungarian algorithm). A tile of a contact that is
+// lifting off (a small part of its peak force) goes to the contact beside it when its
+// centroid jumps towards that one: the other foot's toes took it over (turning on the spot).
 #pragma once
 
 #include <array>
@@ -79,6 +81,8 @@ private:
         int missing = 0;             // frames since last measured
         int n_tiles = 0;             // tiles it carries this frame
         int age = 0;                 // frames since it landed
+        double peak_n = 0.0;         // the most it has carried
+        double load_n = 0.0;         // its tiles' force this frame, before regrouping
         Point origin;                // where it landed
         std::array<int, 4> tiles{};  // a 2 x 2 block at most
     };
@@ -90,9 +94,11 @@ private:
     };
 
     bool fits(const Group& g, int tile) const;      // one foot could carry g plus tile
+    bool one_foot(const Group& g, int tile, double radius) const;  // the bounds alone
     bool may_grow(const Track& tr, int tile) const; // its foot could reach that tile now
     double spread_ss(const Group& g, int tile) const;  // sum of F |c - mean|^2 with tile
     bool bounded(const Group& g) const;             // g itself satisfies the bounds
+    void release_handovers();                       // tiles the other foot took over
     void release_overreach();                       // tracks' tiles that broke the bounds
     void group_free_tiles();                        // joins and new groups
     void search(int depth);
@@ -112,6 +118,8 @@ private:
     std::vector<double> force_;       // per tile, this frame (0 if not loaded)
     std::vector<Point> centroid_;
     std::vector<int> owner_;          // per tile: index into tracks_, or -1
+    std::vector<Point> last_centroid_;  // per tile, last frame (valid where last_loaded_)
+    std::vector<uint8_t> last_loaded_;
     std::vector<int> free_;           // loaded tiles nobody carries yet
     std::vector<int> component_;      // one 8-connected component of free_
     std::vector<uint8_t> mark_;
