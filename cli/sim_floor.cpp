@@ -60,6 +60,18 @@ Scripts (--script NAME, default cross):
                0), landing (peak ~2.6 m g within 50 ms, forefoot first)
   two-walkers  two people crossing in opposite directions on lanes 0.45 m apart; the
                second has 0.8 x the mass, 1.06 x the cadence, 0.94 x the step length
+  shift        standing with both feet down, every 8 s: shift the weight onto the left
+               foot (85%, from 1 s, 0.6 s), over to the right (from 3.5 s, 1.2 s), back
+               to the middle (from 6 s); the total force stays m g
+
+Crouch and jump variations (the defaults are the timelines above):
+  --gesture-speed X   time scale of the movement: 0.6 faster, 1.6 slower (default 1);
+                      the jump's flight time is set by its height, not by X
+  --gesture-depth X   crouch depth and jump height scale (default 1; the flight lasts
+                      sqrt(X) x 0.35 s)
+  --gesture-pause S   an extra hold of S seconds at the bottom of a crouch, or up on the
+                      toes (0.25 s to rise) before a jump's countermovement (default 0)
+  The repetition period grows by the time the gesture gained.
 
 Walker:
   --mass KG           body mass (default 70)
@@ -98,6 +110,11 @@ Output:
                       floor: its exact pressure centroid and force (the part of the sole
                       on the floor; no sensor errors); foot 0 left, 1 right, 2 and 3 the
                       second walker's left and right
+  --total FILE        the floor's total normal force per frame: header `value`, one line
+                      per frame, the sum of the 144 readings as written (errors included)
+  --events FILE       name,start,end: each crouch or jump's true start and end, seconds
+                      (a crouch from leaving standing height to regaining it, a jump from
+                      its countermovement to the end of the landing)
   --udp HOST[:PORT]   stream /niw/floor/frame (i frame number from 0, then 144 f) to
                       HOST, port 9000 unless given, paced in real time against the
                       monotonic clock (absolute deadlines n / rate); CSV outputs are
@@ -114,7 +131,7 @@ constexpr int kDefaultPort = 9000;
 
 struct Options {
     sim::FloorSimParams sim;
-    std::string out, truth, truth2, centroids, udp_host;
+    std::string out, truth, truth2, centroids, total, events, udp_host;
     int udp_port = kDefaultPort;
     bool udp = false, per_tile = false;
 };
@@ -177,7 +194,7 @@ Options parse(int argc, char** argv)
         if (take_option(argc, argv, i, "--script", v)) {
             if (!sim::parse_script(v, o.sim.script))
                 throw UsageError{"unknown script '" + v +
-                                 "' (cross, diagonal, turn, stand, one-foot, crouch, jump, two-walkers)"};
+                                 "' (cross, diagonal, turn, stand, one-foot, crouch, jump, two-walkers, shift)"};
         } else if (take_option(argc, argv, i, "--mass", v)) {
             w.mass_kg = parse_finite("--mass", v);
         } else if (take_option(argc, argv, i, "--cadence", v)) {
@@ -190,6 +207,16 @@ Options parse(int argc, char** argv)
             w.stance_width_m = parse_finite("--stance-width", v);
         } else if (take_option(argc, argv, i, "--variation", v)) {
             w.variation = parse_finite("--variation", v);
+        } else if (take_option(argc, argv, i, "--gesture-speed", v)) {
+            w.gesture_speed = parse_finite("--gesture-speed", v);
+        } else if (take_option(argc, argv, i, "--gesture-depth", v)) {
+            w.gesture_depth = parse_finite("--gesture-depth", v);
+        } else if (take_option(argc, argv, i, "--gesture-pause", v)) {
+            w.gesture_pause_s = parse_finite("--gesture-pause", v);
+        } else if (take_option(argc, argv, i, "--total", v)) {
+            o.total = v;
+        } else if (take_option(argc, argv, i, "--events", v)) {
+            o.events = v;
         } else if (take_option(argc, argv, i, "--lane", v)) {
             o.sim.lane = parse_finite("--lane", v);
         } else if (take_option(argc, argv, i, "--at", v)) {
@@ -235,8 +262,9 @@ Options parse(int argc, char** argv)
         throw UsageError{"--truth2 is for --script two-walkers"};
     if (!o.udp && o.out.empty()) o.out = "-";
     int to_stdout = 0;
-    for (const std::string* p : {&o.out, &o.truth, &o.truth2, &o.centroids}) to_stdout += *p == "-";
-    if (to_stdout > 1) throw UsageError{"only one of -o, --truth, --truth2 and --centroids can be stdout"};
+    for (const std::string* p : {&o.out, &o.truth, &o.truth2, &o.centroids, &o.total, &o.events})
+        to_stdout += *p == "-";
+    if (to_stdout > 1) throw UsageError{"only one of -o, --truth, --truth2, --centroids, --total and --events can be stdout"};
     return o;
 }
 
@@ -285,16 +313,18 @@ struct Outputs {
     std::FILE* truth = nullptr;
     std::FILE* truth2 = nullptr;
     std::FILE* centroids = nullptr;
+    std::FILE* total = nullptr;
+    std::FILE* events = nullptr;
     Line line;
 
     ~Outputs()
     {
-        for (std::FILE* f : {frames, truth, truth2, centroids}) close_file(f);
+        for (std::FILE* f : {frames, truth, truth2, centroids, total, events}) close_file(f);
     }
     // Everything reached its file (a full disk shows here, not as a short CSV).
     void finish()
     {
-        for (std::FILE* f : {frames, truth, truth2, centroids})
+        for (std::FILE* f : {frames, truth, truth2, centroids, total, events})
             if (f && (std::fflush(f) != 0 || std::ferror(f)))
                 throw std::runtime_error(std::string("write failed: ") + std::strerror(errno));
     }
@@ -326,6 +356,13 @@ struct Outputs {
                 line.put(v);
             }
             line.write(frames);
+        }
+        if (total) {
+            double sum = 0.0;
+            for (float v : frame) sum += v;
+            line.clear();
+            line.put(sum);
+            line.write(total);
         }
         const auto feet = sim.feet();
         if (truth) write_feet(truth, t, feet.first(2));
@@ -436,6 +473,18 @@ int sim_floor(int argc, char** argv)
     out.truth = open_csv(o.truth, feet_header);
     out.truth2 = open_csv(o.truth2, feet_header);
     out.centroids = open_csv(o.centroids, "t,foot,x,y,force");
+    out.total = open_csv(o.total, "value");
+    out.events = open_csv(o.events, "name,start,end");
+    if (out.events)
+        for (const sim::Walker& walker : sim.walkers())
+            for (const sim::GestureEvent& e : walker.gestures(o.sim.seconds)) {
+                out.line.clear();
+                out.line.fixed(e.start_s, 6);
+                out.line.comma();
+                out.line.fixed(e.end_s, 6);
+                std::fprintf(out.events, "%s,", e.name);
+                out.line.write(out.events);
+            }
 
     std::vector<float> frame(static_cast<std::size_t>(g.sensors()));
     const long frames = sim.frame_count();

@@ -8,5 +8,7 @@ int fsr_decode(int argc, char** argv);  // niw fsr decode
 int sim_shoe(int argc, char** argv);    // niw sim shoe
 int sim_floor(int argc, char** argv);   // niw sim floor
 int contacts(int argc, char** argv);    // niw contacts
+int dtw_match(int argc, char** argv);   // niw dtw
+int dtw_train(int argc, char** argv);   // niw dtw train
 
 }  // namespace niw::cli

@@ -10,5 +10,5 @@ include $(PDLIBBUILDER_DIR)/Makefile.pdlibbuilder
 
 # pd-lib-builder only tracks .h prerequisites, and only for `make all`: every object also
 # depends on the adapter and the core's headers, and every binary on the core library.
-$(class.sources:.cpp=.o): niw_pd.hpp $(shell find ../dsp/include -name '*.h*')
+$(class.sources:.cpp=.o): $(wildcard *.hpp) $(shell find ../dsp/include -name '*.h*')
 $(class.sources:.cpp=.$(extension)): $(NIW_CORE_LIB)

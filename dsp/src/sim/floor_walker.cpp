@@ -128,6 +128,9 @@ const char* validate(const WalkerParams& p)
     if (!in(p.stance_fraction, 0.5, 0.8)) return "stance fraction must be 0.5..0.8";
     if (!in(p.toe_out_rad, -0.5, 0.8)) return "toe-out must be -0.5..0.8 rad";
     if (!in(p.variation, 0.0, 3.0)) return "variation must be 0..3";
+    if (!in(p.gesture_speed, 0.3, 3.0)) return "gesture speed must be 0.3..3";
+    if (!in(p.gesture_depth, 0.2, 2.0)) return "gesture depth must be 0.2..2";
+    if (!in(p.gesture_pause_s, 0.0, 10.0)) return "gesture pause must be 0..10 s";
     return nullptr;
 }
 
@@ -138,7 +141,7 @@ constexpr struct {
 } kScripts[] = {
     {FloorScript::cross, "cross"},       {FloorScript::diagonal, "diagonal"}, {FloorScript::turn, "turn"},
     {FloorScript::stand, "stand"},       {FloorScript::one_foot, "one-foot"}, {FloorScript::crouch, "crouch"},
-    {FloorScript::jump, "jump"},         {FloorScript::two_walkers, "two-walkers"},
+    {FloorScript::jump, "jump"},         {FloorScript::two_walkers, "two-walkers"}, {FloorScript::shift, "shift"},
 };
 }  // namespace
 
@@ -181,16 +184,51 @@ Walker::Walker(Kind kind, const WalkerParams& p, const Pose& at, std::uint64_t s
             sway_phase_[k][j] = 2.0 * pi * random::uniform01(seed, 200 + k, j);
         }
     using namespace timeline;
+    // The variations scale the movement's durations (speed), the crouch's depth and the
+    // jump's height h = g Tf^2 / 8 (depth, so the flight lasts sqrt(depth) x as long); a
+    // pause lengthens the crouch's hold, or stands on the toes before the jump. The
+    // repetition period grows by what the gesture gained, keeping the rest between.
+    const double sp = p.gesture_speed, pause = p.gesture_pause_s;
+    g_.start = kCrouchStart;
+    g_.descent = kCrouchDescent * sp;
+    g_.hold = kCrouchHold * sp + pause;
+    g_.ascent = kCrouchAscent * sp;
+    g_.depth_m = kCrouchDepth_m * p.gesture_depth;
+    g_.push = kJumpPushOff * sp;
+    g_.flight = kJumpFlight * std::sqrt(p.gesture_depth);
+    g_.landing = kJumpLanding * sp;
+    g_.pause = pause > 0.0 ? pause + kJumpToesRise : 0.0;
+    if (kind == Kind::crouch)
+        g_.period = kCrouchPeriod + ((g_.descent + g_.hold + g_.ascent) - (kCrouchDescent + kCrouchHold + kCrouchAscent));
+    else if (kind == Kind::jump)
+        g_.period = kJumpPeriod + ((g_.pause + g_.push + g_.flight + g_.landing) - (kJumpPushOff + kJumpFlight + kJumpLanding));
+    else
+        g_.period = kind == Kind::shift ? kShiftPeriod : kOneFootPeriod;
     // The take-off velocity g Tf / 2 is the push-off's impulse per unit mass, and the
     // landing must take it back: both gains solve those linear conditions.
-    const double need_push = kJumpFlight / (2.0 * kJumpPushOff);  // integral of (F/mg - 1) dtau
+    const double need_push = g_.flight / (2.0 * g_.push);  // integral of (F/mg - 1) dtau
     const double p0 = integrate([](double u) { return push_off_bw(u, 0.0) - 1.0; }, 0.0, 1.0);
     const double p1 = integrate([](double u) { return push_off_bw(u, 1.0) - push_off_bw(u, 0.0); }, 0.0, 1.0);
     push_gain_ = (need_push - p0) / p1;
-    const double need_land = kJumpFlight / 2.0;  // integral of (F/mg - 1) dt, seconds
+    // integral of (F/mg - 1) dt in seconds; the landing's shape is stretched by the speed
+    const double need_land = g_.flight / 2.0 / sp;
     const double l0 = integrate([](double t) { return landing_bw(t, 0.0) - 1.0; }, 0.0, kJumpLanding);
     const double l1 = integrate([](double t) { return landing_bw(t, 1.0) - landing_bw(t, 0.0); }, 0.0, kJumpLanding);
     landing_gain_ = (need_land - l0) / l1;
+}
+
+std::vector<GestureEvent> Walker::gestures(double seconds) const
+{
+    std::vector<GestureEvent> out;
+    if (kind_ != Kind::crouch && kind_ != Kind::jump) return out;
+    const double length = kind_ == Kind::crouch ? g_.descent + g_.hold + g_.ascent : g_.push + g_.flight + g_.landing;
+    const double lead = kind_ == Kind::crouch ? 0.0 : g_.pause;
+    for (long k = 0;; ++k) {
+        const double start = static_cast<double>(k) * g_.period + g_.start + lead;
+        if (start >= seconds) break;
+        out.push_back({kind_ == Kind::crouch ? "crouch" : "jump", start, start + length});
+    }
+    return out;
 }
 
 double Walker::sway(int k, double t) const
@@ -247,25 +285,27 @@ double Walker::body_force_n(double t) const
     }
     case Kind::stand:
     case Kind::one_foot:
+    case Kind::shift:
         return weight;
     case Kind::crouch: {
-        // F = m (g + z''), z the centre of mass going down by the depth and back up.
-        const double tau = std::fmod(t, kCrouchPeriod) - kCrouchStart;
-        const double up = kCrouchDescent + kCrouchHold;
+        // F = m (g + z''), z the centre of mass going down by the depth and back up (no
+        // pulling on the floor: a very fast, deep crouch falls freely at first).
+        const double tau = std::fmod(t, g_.period) - g_.start;
+        const double up = g_.descent + g_.hold;
         double acc = 0.0;
-        if (tau > 0.0 && tau < kCrouchDescent)
-            acc = -kCrouchDepth_m / (kCrouchDescent * kCrouchDescent) * min_jerk_acc(tau / kCrouchDescent);
-        else if (tau > up && tau < up + kCrouchAscent)
-            acc = kCrouchDepth_m / (kCrouchAscent * kCrouchAscent) * min_jerk_acc((tau - up) / kCrouchAscent);
-        return params_.mass_kg * (kGravity + acc);
+        if (tau > 0.0 && tau < g_.descent)
+            acc = -g_.depth_m / (g_.descent * g_.descent) * min_jerk_acc(tau / g_.descent);
+        else if (tau > up && tau < up + g_.ascent)
+            acc = g_.depth_m / (g_.ascent * g_.ascent) * min_jerk_acc((tau - up) / g_.ascent);
+        return std::max(0.0, params_.mass_kg * (kGravity + acc));
     }
     case Kind::jump: {
-        const double tau = std::fmod(t, kJumpPeriod) - kJumpStart;
+        const double tau = std::fmod(t, g_.period) - g_.start - g_.pause;
         if (tau <= 0.0) return weight;
-        if (tau < kJumpPushOff) return weight * push_off_bw(tau / kJumpPushOff, push_gain_);
-        if (tau < kJumpPushOff + kJumpFlight) return 0.0;
-        if (tau < kJumpPushOff + kJumpFlight + kJumpLanding)
-            return weight * landing_bw(tau - kJumpPushOff - kJumpFlight, landing_gain_);
+        if (tau < g_.push) return weight * push_off_bw(tau / g_.push, push_gain_);
+        if (tau < g_.push + g_.flight) return 0.0;
+        if (tau < g_.push + g_.flight + g_.landing)
+            return weight * landing_bw((tau - g_.push - g_.flight) / params_.gesture_speed, landing_gain_);
         return weight;
     }
     }
@@ -282,6 +322,17 @@ WalkerState Walker::stand_state(double t) const
     std::array<bool, 2> stance = {true, true};
 
     switch (kind_) {
+    case Kind::shift: {
+        // Side to side: more sway within the loaded foot while the weight is on it.
+        const double tau = std::fmod(t, kShiftPeriod);
+        const double side = smoothstep(kShiftLeft, kShiftLeft + kShiftTime, tau) -
+                            2.0 * smoothstep(kShiftRight, kShiftRight + 2.0 * kShiftTime, tau) +
+                            smoothstep(kShiftBack, kShiftBack + kShiftTime, tau);
+        share = share + side * (kShiftShare - 0.5);
+        balance += 0.1 * std::fabs(side);
+        tilt += 0.15 * std::fabs(side);
+        break;
+    }
     case Kind::one_foot: {
         const double tau = std::fmod(t, kOneFootPeriod);
         const double on_left = smoothstep(kOneFootShift, kOneFootShift + kOneFootShiftTime, tau) *
@@ -294,21 +345,24 @@ WalkerState Walker::stand_state(double t) const
         break;
     }
     case Kind::crouch: {
-        const double tau = std::fmod(t, kCrouchPeriod) - kCrouchStart;
-        const double up = kCrouchDescent + kCrouchHold;
-        const double depth = tau < up ? min_jerk(tau / kCrouchDescent) : 1.0 - min_jerk((tau - up) / kCrouchAscent);
+        const double tau = std::fmod(t, g_.period) - g_.start;
+        const double up = g_.descent + g_.hold;
+        const double depth = tau < up ? min_jerk(tau / g_.descent) : 1.0 - min_jerk((tau - up) / g_.ascent);
         // Knees forward: the load moves a little towards the forefoot.
         for (auto& r : base) r = swayed(r, -0.25 * depth, 0.0);
         break;
     }
     case Kind::jump: {
-        const double tau = std::fmod(t, kJumpPeriod) - kJumpStart;
+        const double tau = std::fmod(t, g_.period) - g_.start - g_.pause;
         double toes = 0.0;
-        if (tau > 0.0 && tau < kJumpPushOff)
-            toes = smoothstep(0.55, 0.9, tau / kJumpPushOff);  // rising onto the toes before take-off
-        else if (tau >= kJumpPushOff + kJumpFlight)
-            toes = 1.0 - smoothstep(0.02, 0.15, tau - kJumpPushOff - kJumpFlight);  // forefoot first
-        else if (tau >= kJumpPushOff)
+        if (g_.pause > 0.0 && tau > -g_.pause && tau <= 0.0)
+            toes = smoothstep(-g_.pause, -g_.pause + kJumpToesRise, tau);  // up on the toes, holding
+        else if (tau > 0.0 && tau < g_.push)
+            toes = std::max(g_.pause > 0.0 ? 1.0 - smoothstep(0.0, 0.3, tau / g_.push) : 0.0,
+                            smoothstep(0.55, 0.9, tau / g_.push));  // rising onto the toes before take-off
+        else if (tau >= g_.push + g_.flight)
+            toes = 1.0 - smoothstep(0.02, 0.15, tau - g_.push - g_.flight);  // forefoot first
+        else if (tau >= g_.push)
             stance = {false, false};
         for (auto& r : base) r = mix(r, tiptoe_roll(), toes);
         break;
@@ -466,6 +520,9 @@ std::vector<Walker> make_walkers(FloorScript script, const WalkerParams& p, cons
         break;
     case FloorScript::jump:
         out.emplace_back(Walker::Kind::jump, p, stand_at, s0);
+        break;
+    case FloorScript::shift:
+        out.emplace_back(Walker::Kind::shift, p, stand_at, s0);
         break;
     }
     return out;

@@ -95,11 +95,15 @@ struct WalkerParams {
     double stance_fraction = 0.62;         // of a stride, each foot
     double toe_out_rad = 0.12;             // each foot turned out from the heading
     double variation = 1.0;                // scale of step-to-step variation (0: none)
+    // Variations of the crouch and jump scripts (1, 1, 0: the scripts as timelined below).
+    double gesture_speed = 1.0;    // time scale of the movement: 0.6 faster, 1.6 slower
+    double gesture_depth = 1.0;    // crouch depth and jump height (flight time ~ sqrt)
+    double gesture_pause_s = 0.0;  // extra hold at the bottom of a crouch / on the toes before a jump
 };
 const char* validate(const WalkerParams& p);  // why it is refused, or nullptr
 
-enum class FloorScript { cross, diagonal, turn, stand, one_foot, crouch, jump, two_walkers };
-// "cross", "diagonal", "turn", "stand", "one-foot", "crouch", "jump", "two-walkers".
+enum class FloorScript { cross, diagonal, turn, stand, one_foot, crouch, jump, two_walkers, shift };
+// "cross", "diagonal", "turn", "stand", "one-foot", "crouch", "jump", "two-walkers", "shift".
 const char* script_name(FloorScript s);
 bool parse_script(std::string_view name, FloorScript& out);
 
@@ -110,8 +114,20 @@ inline constexpr double kOneFootPeriod = 6.0, kOneFootShift = 1.0, kOneFootShift
 inline constexpr double kCrouchPeriod = 4.5, kCrouchStart = 1.0, kCrouchDescent = 0.7, kCrouchHold = 0.6,
                         kCrouchAscent = 0.8, kCrouchDepth_m = 0.25;
 inline constexpr double kJumpPeriod = 4.0, kJumpStart = 1.0, kJumpPushOff = 0.85, kJumpFlight = 0.35,
-                        kJumpLanding = 0.45;
+                        kJumpLanding = 0.45, kJumpToesRise = 0.25;
+// shift: both feet down, the weight moves onto the left foot, over to the right, back.
+inline constexpr double kShiftPeriod = 8.0, kShiftLeft = 1.0, kShiftRight = 3.5, kShiftBack = 6.0,
+                        kShiftTime = 0.6, kShiftShare = 0.85;
 }  // namespace timeline
+
+// One crouch or jump of a script: its name and its true start and end (seconds): a
+// crouch from leaving the standing height to reaching it again; a jump from the start
+// of the push-off's countermovement to the end of the landing (a pause on the toes comes
+// before the start).
+struct GestureEvent {
+    const char* name = "";
+    double start_s = 0.0, end_s = 0.0;
+};
 
 struct FootState {
     Pose pose;
@@ -134,7 +150,7 @@ struct Footfall {
 // of time.
 class Walker {
 public:
-    enum class Kind { walk, stand, one_foot, crouch, jump };
+    enum class Kind { walk, stand, one_foot, crouch, jump, shift };
 
     // Walking along `footfalls` (in time order, sides alternating).
     Walker(const WalkerParams& p, std::vector<Footfall> footfalls);
@@ -144,6 +160,8 @@ public:
 
     WalkerState state(double t_s) const;
     double body_force_n(double t_s) const;  // the sum over both feet
+    // The crouches or jumps that start in [0, seconds) (none for the other kinds).
+    std::vector<GestureEvent> gestures(double seconds) const;
     Kind kind() const { return kind_; }
     const WalkerParams& params() const { return params_; }
     std::span<const Footfall> footfalls(int side) const { return falls_[side]; }
@@ -157,6 +175,12 @@ private:
     // balance, 3-4 each foot's tilt; each a sum of three slow sinusoids.
     std::array<std::array<double, 3>, 5> sway_freq_{}, sway_phase_{};
     double push_gain_ = 0.0, landing_gain_ = 0.0;  // jump: set so the impulses balance the flight
+    // The gesture's timeline, scaled by the WalkerParams' gesture variations.
+    struct Timing {
+        double period = 0.0, start = 0.0;
+        double descent = 0.0, hold = 0.0, ascent = 0.0, depth_m = 0.0;   // crouch
+        double pause = 0.0, push = 0.0, flight = 0.0, landing = 0.0;     // jump
+    } g_;
 
     double sway(int k, double t) const;
     WalkerState walk_state(double t) const;
