@@ -3,40 +3,11 @@
 # too many to place by hand. Edit this file, run it, commit both.
 #   /usr/bin/python3 patches/gen/floor_server.py
 import os
+import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from pdpatch import Canvas  # noqa: E402
 
-class Canvas:
-    """One Pd canvas: boxes are numbered in order; a subpatch is one box of its parent."""
-
-    def __init__(self, header):
-        self.lines, self.links, self.n, self.header = [], [], 0, header
-
-    def add(self, line):
-        self.lines.append(line)
-        self.n += 1
-        return self.n - 1
-
-    def obj(self, x, y, text):
-        return self.add(f"#X obj {x} {y} {text};")
-
-    def msg(self, x, y, text):
-        return self.add(f"#X msg {x} {y} {text};")
-
-    def text(self, x, y, text, width=None):
-        return self.add(f"#X text {x} {y} {text}" + (f", f {width};" if width else ";"))
-
-    def sub(self, x, y, name, canvas):
-        return self.add("\n".join([canvas.header] + canvas.lines + canvas.links) + f"\n#X restore {x} {y} pd {name};")
-
-    def wire(self, a, outlet, b, inlet=0):
-        self.links.append(f"#X connect {a} {outlet} {b} {inlet};")
-
-    def chain(self, *boxes):
-        for a, b in zip(boxes, boxes[1:]):
-            self.wire(a, 0, b, 0)
-
-    def render(self):
-        return "\n".join([self.header] + self.lines + self.links) + "\n"
 
 
 # ---------------------------------------------------------------- settings (subpatch)
@@ -352,6 +323,11 @@ m.wire(of2, 0, na)
 m.wire(rag, 0, na)
 m.wire(tu, 0, nt)
 m.wire(rtu, 0, nt)
+rt = m.obj(X + 330, Y + 500, "route total")
+wg = m.obj(X + 330, Y + 530, "weight-gestures 0")
+m.text(X + 330, Y + 560, "crouch and jump zoom: /niw/gesture and /niw/nav/zoom to the clients (9002 \\; weight-gestures-osc HOST PORT)", 28)
+m.wire(fl, 2, rt)
+m.wire(rt, 0, wg)
 m.sub(X, Y + 560, "settings", settings)
 m.sub(X + 110, Y + 560, "status", status)
 m.sub(X + 200, Y + 560, "map-driver", driver)

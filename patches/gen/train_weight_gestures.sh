@@ -37,7 +37,8 @@ PY
 # Examples: speed, depth, mass and seed vary together over a small design (no pause:
 # pauses are left to the warping, and to the tests). The force of a crouch scales as
 # depth / duration^2, so one waveform cannot cover a crouch twice as fast and one half
-# as fast: crouches get three templates (all named crouch), one per tempo.
+# as fast: crouches get three templates (crouch, crouch-fast, crouch-slow: one gesture,
+# named by what comes before the dash), one per tempo.
 examples() {  # examples SCRIPT TAG DESIGN -> --example args on stdout
   local script=$1 tag=$2 n=0
   while read -r speed depth mass seed; do
@@ -97,10 +98,11 @@ jump_examples=$(examples jump normal "$normal")
 "$niw" sim floor --script crouch --seconds 9 --rate $rate --seed 302 --total "$work/crouches.csv" -o /dev/null 2>/dev/null
 
 for tempo in mid fast slow; do
-  file=$out/crouch.csv
-  [ $tempo = mid ] || file=$out/crouch-$tempo.csv
+  name=crouch
+  [ $tempo = mid ] || name=crouch-$tempo
+  file=$out/$name.csv
   # shellcheck disable=SC2086
-  "$niw" dtw train --name crouch --still 25 --normalise body-weight --max-stretch $stretch \
+  "$niw" dtw train --name $name --still 25 --normalise body-weight --max-stretch $stretch \
     $(examples crouch $tempo "${!tempo}") $rejects --reject "$work/jumps.csv" --reject-weight $weight70 -o "$file"
 done
 # shellcheck disable=SC2086

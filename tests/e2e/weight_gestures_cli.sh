@@ -17,7 +17,7 @@ check "shipped jump template" test -s "$jump"
 check "templates carry body-weight settings" sh -c "grep -q '^# niw-dtw name=crouch .*normalisation=body_weight' '$crouch' &&
   grep -q '^# niw-dtw name=jump .*normalisation=body_weight' '$jump'"
 # Every template in the folder (crouch.csv, its fast and slow tempos, jump.csv), matched
-# together; a match counts for the gesture its template names.
+# together; a match counts for the gesture its template names (crouch-fast: crouch).
 tpl_args=() tpl_names=()
 for f in "$templates"/*.csv; do
   tpl_args+=(--template "$f")
@@ -59,7 +59,8 @@ session shift shift 24 --seed 25
 /usr/bin/python3 - "$work" "$top/README.md" <<'PY' >"$work/verdict.txt"
 import csv, sys
 work = sys.argv[1]
-tnames = open(f'{work}/names').read().split()   # template index -> gesture
+# template index -> gesture: the name before any dash (crouch-fast is a crouch)
+tnames = [n.split('-')[0] for n in open(f'{work}/names').read().split()]
 names = ['crouch', 'jump']
 rate = 100.0
 tp = {g: 0 for g in names}; fp = {g: 0 for g in names}; events_n = {g: 0 for g in names}; found_n = {g: 0 for g in names}

@@ -277,6 +277,13 @@ void TemplateBank::set_threshold(std::size_t index, double threshold)
 void TemplateBank::set_settings(const StreamSettings& settings) { rebuild(templates_, settings, requested_); }
 void TemplateBank::set_kernel(Kernel kernel) { rebuild(templates_, settings_, kernel); }
 
+void TemplateBank::set_standing_weight(double weight)
+{
+    if (!(weight > 0) || !std::isfinite(weight))
+        throw std::invalid_argument("the standing weight must be a finite number > 0");
+    settings_.standing_weight = weight;
+}
+
 void TemplateBank::reset()
 {
     impl_->reset();

@@ -47,6 +47,10 @@ public:
     void set_threshold(std::size_t index, double threshold);
     void set_settings(const StreamSettings& settings);
     void set_kernel(Kernel kernel);
+    // body_weight: a new standing weight (> 0, finite; else std::invalid_argument) that
+    // takes effect with the next sample, without a restart and without allocating (for a
+    // weight estimated from the stream as it goes).
+    void set_standing_weight(double weight);
 
     std::size_t size() const { return templates_.size(); }
     const Template& at(std::size_t index) const { return templates_.at(index); }
