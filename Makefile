@@ -15,7 +15,7 @@ ARCH     := -march=core2 -mfpmath=sse -msse -msse2 -msse3
 WARN     := -Wall -Wextra -Wshadow
 OPT      ?= -O2 -g
 CXXSTD   := -std=c++20
-INCLUDES := -Idsp/include -Itests/support
+INCLUDES := -Idsp/include -Itests/support -I/usr/include/eigen3
 CXXFLAGS_ALL = $(CXXSTD) $(OPT) $(ARCH) $(WARN) -fPIC -fno-fast-math $(INCLUDES) -MMD -MP
 SAN      := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
 

@@ -10,5 +10,6 @@ int sim_floor(int argc, char** argv);   // niw sim floor
 int contacts(int argc, char** argv);    // niw contacts
 int dtw_match(int argc, char** argv);   // niw dtw
 int dtw_train(int argc, char** argv);   // niw dtw train
+int track(int argc, char** argv);       // niw track
 
 }  // namespace niw::cli

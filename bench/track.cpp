@@ -1,0 +1,45 @@
+// Particle-updates per second of the SIR foot tracker (niw/track/sir.hpp): one update is
+// one particle weighted (H and S), resampled, propagated and roughened for one frame.
+// Frames of a simulated walk at 20 Hz with 1%-of-body-weight sensor noise.
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "niw/floor/geometry.hpp"
+#include "niw/sim/floor_walker.hpp"
+#include "niw/track/sir.hpp"
+
+namespace {
+
+void BM_SirUpdate(benchmark::State& state)
+{
+    const niw::floor::Geometry g = niw::floor::niw_floor();
+    niw::sim::FloorSimParams p;
+    p.rate_hz = 20.0;
+    p.seconds = 10.0;
+    p.errors.noise_n = 0.57;
+    niw::sim::FloorSimulator sim(g, p);
+    std::vector<std::vector<float>> frames;
+    std::vector<float> frame(static_cast<std::size_t>(g.sensors()));
+    for (long n = 0; n < sim.frame_count(); ++n) {
+        sim.frame(n, frame);
+        frames.push_back(frame);
+    }
+    niw::track::SirConfig c;
+    c.particles = static_cast<int>(state.range(0));
+    niw::track::SirTracker tracker(g, c);
+    double t = 0.0;
+    std::size_t k = 0;
+    for (auto _ : state) {
+        // Time runs on across repetitions of the recording.
+        tracker.update(t, frames[k]);
+        t += 0.05;
+        k = (k + 1) % frames.size();
+        benchmark::DoNotOptimize(tracker.estimate());
+    }
+    state.counters["particle_updates_per_s"] =
+        benchmark::Counter(static_cast<double>(state.iterations()) * c.particles, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SirUpdate)->Arg(200)->Arg(1000)->Arg(10000);
+
+}  // namespace

@@ -1,0 +1,127 @@
+// Tracking a pedestrian's feet from the floor's force frames with the SIR particle filter
+// of seed section 3 (Algorithm 1): the 19-dimensional state of 3.1 (each foot's midpoint
+// and heading, their velocities now and one step back, and the contact pair beta), the
+// observation model H of 3.1.1 (one contact centroid per touched tile, body weight shared
+// among them, corner forces by the tile's static equilibrium), the similarity S of 3.1.2,
+// the postural priors, the hybrid dynamics 3.7-3.9 with the contact transitions of Figure
+// 3.5, and roughening. Defaults are Table 3.2's values in SI units.
+//
+// Readings of the seed where its text is ambiguous, each documented at its parameter:
+// beta_i in 3.7-3.8 gates the *swing* of foot i (the text: "phi_i is constant when there
+// is contact"); Gamma_i scales the noise along and across the foot's heading; S of two
+// zero readings (0/0) is 1 (both agree that nothing is there), negative readings count as
+// 0; the body weight F is the frame's total force.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <random>
+#include <span>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "niw/floor/geometry.hpp"
+
+namespace niw::track {
+
+// How a contact centroid reaches its tile's four corner sensors.
+enum class CornerModel {
+    equilibrium,       // bilinear weights: force and both moments exact (floor/geometry.hpp)
+    inverse_distance,  // seed 3.1.1 as printed: f_i = F d_i^-1 / sum_j d_j^-1
+};
+
+struct SirConfig {
+    int particles = 200;                 // N_s
+    double initial_sigma_m = 0.04572;    // sigma_S for positions (4.572 cm)
+    double initial_sigma_rad = 0.04572;  // sigma_S for headings (the same number, radians)
+    double roughen_sigma_m = 3.048e-5;   // sigma_x, positions (0.003048 cm)
+    double roughen_sigma_rad = 0.003048; // sigma_x, headings
+    double stance_mean_m = 0.3048;       // postural prior on ||u_l - u_r||
+    double stance_sigma_m = 0.3048;
+    double angle_mean_rad = 0.0;         // postural prior on |theta_l - theta_r|
+    double angle_sigma_rad = 1.5707963267948966;
+    double noise_sigma_m = 0.003048;     // sigma_u = sigma_v of eta (0.3048 cm)
+    double noise_sigma_rad = 0.003048;   // sigma_theta
+    double gamma = 0.9;                  // longitudinal bias of Gamma
+    double alpha = 0.55;                 // velocity mixing rate
+    double delta = 0.55;                 // probability that beta does not change in a step
+    // Gamma as printed in the seed, diag(cos th (g + s), sin th (g - s), 1) with
+    // s = sqrt(1 - g^2), instead of the gains g + s along and g - s across the heading.
+    bool literal_gamma = false;
+    CornerModel corners = CornerModel::equilibrium;
+    double body_weight_n = 0.0;  // F; 0: each frame's total measured force
+    double start_force_n = 50.0; // the filter starts on the first frame carrying this much
+    double default_dt_s = 0.05;  // step of the first frame (20 Hz, as in the seed)
+    std::uint64_t seed = 1;
+};
+const char* validate(const SirConfig& c);  // why it is refused, or nullptr
+
+// Where the particles start (mu_S): the midpoint between the feet and the heading. Left
+// is at +stance/2 to the left of the heading.
+struct InitialPose {
+    bool from_first_frame = true;  // centre on the first frame's centre of pressure
+    double x_m = 0.9144, y_m = 0.9144, theta_rad = 0.0;
+    double stance_m = 0.2;
+};
+
+struct FootEstimate {
+    double x_m = 0.0, y_m = 0.0, theta_rad = 0.0;
+    bool contact = false;
+};
+
+struct Estimate {
+    std::array<FootEstimate, 2> feet;  // 0 left, 1 right
+    double likelihood = 0.0;           // S of the MAP particle
+    bool tracking = false;             // false until the first frame with force
+};
+
+enum class FrameStatus { ok, waiting, bad_width, not_finite, time_backwards };
+const char* describe(FrameStatus s);
+
+class SirTracker {
+public:
+    // Throws std::invalid_argument for a bad config or geometry.
+    explicit SirTracker(const floor::Geometry& g, const SirConfig& c = {}, const InitialPose& init = {});
+
+    // One SIR step on a force frame at time t_s (g.sensors() values, CONTRACTS.md order).
+    // A frame of the wrong width, with a non-finite value or a time not after the last
+    // frame's is skipped: the estimate stays and the status says why. Allocates nothing.
+    FrameStatus update(double t_s, std::span<const float> frame);
+
+    const Estimate& estimate() const { return estimate_; }
+    void reset();  // back to the state before the first frame, same seed
+
+    // The particle cloud (for display): 18 x N continuous states, columns
+    // [x y th | dx dy dth | dx' dy' dth'] left then right; and the contact pairs.
+    const Eigen::Matrix<double, 18, Eigen::Dynamic>& particles() const { return x_; }
+    std::span<const std::uint8_t> contacts() const { return beta_; }
+    const SirConfig& config() const { return config_; }
+
+private:
+    void initialise(std::span<const float> frame);
+    double similarity(int particle, double body_n) const;
+    double prior(int particle) const;
+    void resample();
+    void propagate(double dt);
+
+    floor::Geometry g_;
+    SirConfig config_;
+    InitialPose init_;
+    std::mt19937_64 rng_;
+    std::normal_distribution<double> normal_{0.0, 1.0};
+    std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+
+    Eigen::Matrix<double, 18, Eigen::Dynamic> x_, scratch_;
+    std::vector<std::uint8_t> beta_, beta_scratch_;  // bit 0 left, bit 1 right in contact
+    Eigen::VectorXd w_, cumulative_;
+    Eigen::VectorXd z_;          // the frame, negatives as 0
+    Eigen::VectorXd zero_term_;  // per sensor: S's term when H predicts 0 there
+    double zero_sum_ = 0.0;
+    std::vector<floor::Point> sensor_pos_;
+    Estimate estimate_;
+    double last_t_ = 0.0;
+    bool started_ = false;
+};
+
+}  // namespace niw::track

@@ -1,0 +1,294 @@
+#include "niw/track/sir.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace niw::track {
+
+namespace {
+
+// Rows of one foot's block in the 18-row state: o + 0..2 pose, o + 3..5 velocity,
+// o + 6..8 the velocity one step back; o = 9 for the right foot.
+constexpr int kFootRows = 9;
+
+double wrap_angle(double a)
+{
+    a = std::remainder(a, 2.0 * std::numbers::pi);
+    return a;
+}
+
+bool positive_finite(double v) { return std::isfinite(v) && v > 0.0; }
+bool nonnegative_finite(double v) { return std::isfinite(v) && v >= 0.0; }
+
+}  // namespace
+
+const char* validate(const SirConfig& c)
+{
+    if (c.particles < 1 || c.particles > 10'000'000) return "particles: not 1 to 10000000";
+    if (!nonnegative_finite(c.initial_sigma_m) || !nonnegative_finite(c.initial_sigma_rad))
+        return "initial noise: not a finite sigma >= 0";
+    if (!nonnegative_finite(c.roughen_sigma_m) || !nonnegative_finite(c.roughen_sigma_rad))
+        return "roughening noise: not a finite sigma >= 0";
+    if (!std::isfinite(c.stance_mean_m) || !positive_finite(c.stance_sigma_m)) return "stance prior: bad mean or sigma";
+    if (!std::isfinite(c.angle_mean_rad) || !positive_finite(c.angle_sigma_rad)) return "angle prior: bad mean or sigma";
+    if (!nonnegative_finite(c.noise_sigma_m) || !nonnegative_finite(c.noise_sigma_rad))
+        return "dynamics noise: not a finite sigma >= 0";
+    if (!(c.gamma > 0.0 && c.gamma < 1.0)) return "gamma: not in (0, 1)";
+    if (!(c.alpha >= 0.0 && c.alpha <= 1.0)) return "alpha: not in [0, 1]";
+    if (!(c.delta >= 0.0 && c.delta <= 1.0)) return "delta: not in [0, 1]";
+    if (!nonnegative_finite(c.body_weight_n)) return "body weight: not a finite force >= 0";
+    if (!nonnegative_finite(c.start_force_n)) return "start force: not a finite force >= 0";
+    if (!positive_finite(c.default_dt_s)) return "default dt: not a positive time";
+    return nullptr;
+}
+
+const char* describe(FrameStatus s)
+{
+    switch (s) {
+    case FrameStatus::ok: return "ok";
+    case FrameStatus::waiting: return "waiting for force on the floor";
+    case FrameStatus::bad_width: return "frame of the wrong width";
+    case FrameStatus::not_finite: return "frame with a value that is not finite";
+    case FrameStatus::time_backwards: return "time not after the previous frame's";
+    }
+    return "?";
+}
+
+SirTracker::SirTracker(const floor::Geometry& g, const SirConfig& c, const InitialPose& init)
+    : g_(g), config_(c), init_(init), rng_(c.seed)
+{
+    if (!g.valid()) throw std::invalid_argument("SirTracker: invalid floor geometry");
+    if (const char* why = validate(c)) throw std::invalid_argument(std::string("SirTracker: ") + why);
+    const int n = c.particles, m = g.sensors();
+    x_.setZero(18, n);
+    scratch_.setZero(18, n);
+    beta_.assign(static_cast<std::size_t>(n), 0);
+    beta_scratch_.assign(static_cast<std::size_t>(n), 0);
+    w_.setZero(n);
+    cumulative_.setZero(n);
+    z_.setZero(m);
+    zero_term_.setZero(m);
+    sensor_pos_.resize(static_cast<std::size_t>(m));
+    for (int i = 0; i < m; ++i) sensor_pos_[static_cast<std::size_t>(i)] = g.sensor_position(i);
+}
+
+void SirTracker::reset()
+{
+    rng_.seed(config_.seed);
+    normal_.reset();
+    uniform_.reset();
+    x_.setZero();
+    std::fill(beta_.begin(), beta_.end(), 0);
+    estimate_ = Estimate{};
+    started_ = false;
+    last_t_ = 0.0;
+}
+
+void SirTracker::initialise(std::span<const float> frame)
+{
+    double mx = init_.x_m, my = init_.y_m;
+    if (init_.from_first_frame) {
+        double f = 0.0, sx = 0.0, sy = 0.0;
+        for (std::size_t i = 0; i < frame.size(); ++i) {
+            const double v = std::max(0.0, static_cast<double>(frame[i]));
+            f += v;
+            sx += v * sensor_pos_[i].x_m;
+            sy += v * sensor_pos_[i].y_m;
+        }
+        if (f > 0.0) mx = sx / f, my = sy / f;
+    }
+    const double th = init_.theta_rad, half = init_.stance_m / 2.0;
+    // Left is to the left of the heading: +half along the normal (-sin, cos).
+    const double lx = -std::sin(th) * half, ly = std::cos(th) * half;
+    for (int p = 0; p < config_.particles; ++p) {
+        for (int foot = 0; foot < 2; ++foot) {
+            const int o = foot * kFootRows;
+            const double side = foot == 0 ? 1.0 : -1.0;
+            x_(o + 0, p) = mx + side * lx + config_.initial_sigma_m * normal_(rng_);
+            x_(o + 1, p) = my + side * ly + config_.initial_sigma_m * normal_(rng_);
+            x_(o + 2, p) = th + config_.initial_sigma_rad * normal_(rng_);
+            for (int k = 3; k < kFootRows; ++k) x_(o + k, p) = 0.0;
+        }
+        beta_[static_cast<std::size_t>(p)] = static_cast<std::uint8_t>(std::min(3.0, std::floor(4.0 * uniform_(rng_))));
+    }
+}
+
+double SirTracker::prior(int p) const
+{
+    const double dx = x_(0, p) - x_(kFootRows + 0, p), dy = x_(1, p) - x_(kFootRows + 1, p);
+    const double width = std::hypot(dx, dy);
+    const double angle = std::abs(wrap_angle(x_(2, p) - x_(kFootRows + 2, p)));
+    const double zs = (width - config_.stance_mean_m) / config_.stance_sigma_m;
+    const double za = (angle - config_.angle_mean_rad) / config_.angle_sigma_rad;
+    return std::exp(-0.5 * (zs * zs + za * za));
+}
+
+double SirTracker::similarity(int p, double body_n) const
+{
+    // H: one centroid per touched tile (two feet on one tile share it, at their mean).
+    int tiles[2];
+    floor::Point at[2];
+    int count = 0;
+    const std::uint8_t beta = beta_[static_cast<std::size_t>(p)];
+    for (int foot = 0; foot < 2; ++foot) {
+        if (!(beta & (1u << foot))) continue;
+        const floor::Point u{x_(foot * kFootRows + 0, p), x_(foot * kFootRows + 1, p)};
+        const int tile = g_.tile_at(u);
+        if (tile < 0) continue;
+        if (count == 1 && tiles[0] == tile) {
+            at[0] = {(at[0].x_m + u.x_m) / 2.0, (at[0].y_m + u.y_m) / 2.0};
+            continue;
+        }
+        tiles[count] = tile;
+        at[count] = u;
+        ++count;
+    }
+    double sum = zero_sum_;
+    if (count > 0) {
+        const double share = body_n / count;
+        for (int k = 0; k < count; ++k) {
+            const int r = tiles[k] / g_.cols, c = tiles[k] % g_.cols;
+            std::array<double, 4> f{};
+            if (config_.corners == CornerModel::equilibrium) {
+                f = floor::corner_forces(g_, r, c, share, at[k]);
+            } else {
+                double inv[4], total = 0.0;
+                int exact = -1;
+                for (int q = 0; q < 4; ++q) {
+                    const floor::Point s = sensor_pos_[static_cast<std::size_t>(g_.sensor_index(r, c, q >> 1, q & 1))];
+                    const double d = std::hypot(at[k].x_m - s.x_m, at[k].y_m - s.y_m);
+                    if (d == 0.0) exact = q;
+                    inv[q] = d > 0.0 ? 1.0 / d : 0.0;
+                    total += inv[q];
+                }
+                for (int q = 0; q < 4; ++q)
+                    f[static_cast<std::size_t>(q)] = exact >= 0 ? (q == exact ? share : 0.0) : share * inv[q] / total;
+            }
+            for (int q = 0; q < 4; ++q) {
+                const int i = g_.sensor_index(r, c, q >> 1, q & 1);
+                const double pred = std::max(0.0, f[static_cast<std::size_t>(q)]), z = z_(i);
+                const double hi = std::max(pred, z);
+                sum += (hi > 0.0 ? std::min(pred, z) / hi : 1.0) - zero_term_(i);
+            }
+        }
+    }
+    return sum / static_cast<double>(z_.size());
+}
+
+void SirTracker::propagate(double dt)
+{
+    const double s = std::sqrt(1.0 - config_.gamma * config_.gamma);
+    const double along_gain = config_.gamma + s, across_gain = config_.gamma - s;
+    const double a = config_.alpha;
+    for (int p = 0; p < config_.particles; ++p) {
+        // Figure 3.5: no change with probability delta, else one foot's contact flips.
+        std::uint8_t& beta = beta_[static_cast<std::size_t>(p)];
+        const double u = uniform_(rng_);
+        if (u >= config_.delta) beta ^= u < config_.delta + (1.0 - config_.delta) / 2.0 ? 1u : 2u;
+        for (int foot = 0; foot < 2; ++foot) {
+            const int o = foot * kFootRows;
+            auto pose = x_.block<3, 1>(o, p);
+            auto vel = x_.block<3, 1>(o + 3, p);
+            auto vel_prev = x_.block<3, 1>(o + 6, p);
+            if (beta & (1u << foot)) {  // 3.7-3.8 with beta_i = 0: the foot stays, at rest
+                vel_prev = vel;
+                vel.setZero();
+            } else {
+                const Eigen::Vector3d eta(config_.noise_sigma_m * normal_(rng_), config_.noise_sigma_m * normal_(rng_),
+                                          config_.noise_sigma_rad * normal_(rng_));
+                Eigen::Vector3d step = vel * dt + eta;
+                const double th = pose(2), c = std::cos(th), sn = std::sin(th);
+                if (config_.literal_gamma) {
+                    step(0) *= c * along_gain;
+                    step(1) *= sn * across_gain;
+                } else {
+                    const double along = c * step(0) + sn * step(1), across = -sn * step(0) + c * step(1);
+                    step(0) = along_gain * along * c - across_gain * across * sn;
+                    step(1) = along_gain * along * sn + across_gain * across * c;
+                }
+                pose += step;
+                const Eigen::Vector3d next = a * vel + (1.0 - a) * (vel_prev + eta / dt);
+                vel_prev = vel;
+                vel = next;
+            }
+            // Roughening (3.5) on the configuration of both feet.
+            pose(0) += config_.roughen_sigma_m * normal_(rng_);
+            pose(1) += config_.roughen_sigma_m * normal_(rng_);
+            pose(2) += config_.roughen_sigma_rad * normal_(rng_);
+        }
+    }
+}
+
+void SirTracker::resample()
+{
+    // Multinomial resampling (3.3): each new particle is an old one drawn by weight.
+    const int n = config_.particles;
+    double total = 0.0;
+    for (int p = 0; p < n; ++p) cumulative_(p) = (total += w_(p));
+    const bool degenerate = !(total > 0.0) || !std::isfinite(total);
+    for (int p = 0; p < n; ++p) {
+        int k;
+        if (degenerate) {
+            k = std::min(n - 1, static_cast<int>(uniform_(rng_) * n));
+        } else {
+            const double target = uniform_(rng_) * total;
+            k = static_cast<int>(std::upper_bound(cumulative_.data(), cumulative_.data() + n, target) - cumulative_.data());
+            k = std::min(k, n - 1);
+        }
+        scratch_.col(p) = x_.col(k);
+        beta_scratch_[static_cast<std::size_t>(p)] = beta_[static_cast<std::size_t>(k)];
+    }
+    x_.swap(scratch_);
+    beta_.swap(beta_scratch_);
+}
+
+FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
+{
+    if (frame.size() != static_cast<std::size_t>(g_.sensors())) return FrameStatus::bad_width;
+    if (!std::isfinite(t_s)) return FrameStatus::not_finite;
+    double total = 0.0;
+    for (std::size_t i = 0; i < frame.size(); ++i) {
+        const double v = frame[i];
+        if (!std::isfinite(v)) return FrameStatus::not_finite;
+        total += v;
+        z_(static_cast<Eigen::Index>(i)) = std::max(0.0, v);
+    }
+    if (started_ && !(t_s > last_t_)) return FrameStatus::time_backwards;
+    const double dt = started_ ? t_s - last_t_ : config_.default_dt_s;
+    if (!started_) {
+        if (!(total >= config_.start_force_n)) return FrameStatus::waiting;
+        initialise(frame);
+        started_ = true;
+    } else {
+        propagate(dt);
+    }
+    last_t_ = t_s;
+    const double body_n = config_.body_weight_n > 0.0 ? config_.body_weight_n : std::max(0.0, total);
+    // S's term for a sensor where H predicts nothing: 1 if nothing was read there (0/0).
+    zero_sum_ = 0.0;
+    for (Eigen::Index i = 0; i < z_.size(); ++i) zero_sum_ += zero_term_(i) = z_(i) > 0.0 ? 0.0 : 1.0;
+
+    int best = 0;
+    double best_w = -1.0, best_s = 0.0;
+    for (int p = 0; p < config_.particles; ++p) {
+        const double s = similarity(p, body_n);
+        w_(p) = prior(p) * s;  // 3.2
+        if (w_(p) > best_w) best_w = w_(p), best = p, best_s = s;
+    }
+    for (int foot = 0; foot < 2; ++foot) {
+        FootEstimate& e = estimate_.feet[static_cast<std::size_t>(foot)];
+        const int o = foot * kFootRows;
+        e.x_m = x_(o + 0, best);
+        e.y_m = x_(o + 1, best);
+        e.theta_rad = wrap_angle(x_(o + 2, best));
+        e.contact = (beta_[static_cast<std::size_t>(best)] >> foot) & 1u;
+    }
+    estimate_.likelihood = best_s;
+    estimate_.tracking = true;
+    resample();
+    return FrameStatus::ok;
+}
+
+}  // namespace niw::track

@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# `niw track` as a user meets it: --help, a simulated walk at 20 Hz with sensor noise of
+# ~1% of body weight (0.57 N per sensor: 6.8 N rms over 144 sensors, 70 kg), the feet CSV
+# (one row per frame), seed Table 3.1 with --truth, seeded runs identical, one-line errors.
+# The faithful filter (Table 3.2's values) loses the walking feet: all-frames average RMS
+# measured 1.28 to 1.38 m over sim seeds 1-3 and tracker seeds 1-5 (the seed reported
+# 0.17 m on real walks); the bound below is a regression guard at 1.6 m, not a target.
+set -uo pipefail
+. "$(dirname "$0")/lib/common.sh"
+trap '[ -n "${KEEP:-}" ] || rm -rf "$work"' EXIT
+
+"$niw" track --help >"$work/help.txt" 2>&1
+check "--help exits 0" test $? -eq 0
+check "--help shows usage" grep -q "^usage: niw track" "$work/help.txt"
+for opt in -o --truth --particles --seed; do
+  check "--help describes $opt" grep -q -- "^  $opt " "$work/help.txt"
+done
+check "niw --help lists track" sh -c "'$niw' --help | grep -q '^  niw track '"
+
+"$niw" sim floor --script cross --rate 20 --seconds 10 --noise 0.57 --seed 1 \
+  -o "$work/frames.csv" --truth "$work/truth.csv" 2>/dev/null
+"$niw" track "$work/frames.csv" --truth "$work/truth.csv" -o "$work/feet.csv" 2>"$work/table.txt"
+check "track exits 0" test $? -eq 0
+cat "$work/table.txt"
+check "one row per frame" test "$(wc -l <"$work/feet.csv")" -eq "$(wc -l <"$work/frames.csv")"
+check "feet header" sh -c "head -1 '$work/feet.csv' | grep -qx 't,left_x,left_y,left_theta,left_contact,right_x,right_y,right_theta,right_contact'"
+for row in "Right (no contact)" "Left (no contact)" "Average (no contact)" "Right (contact)" "Left (contact)" \
+           "Average (contact)" "Right (all)" "Left (all)" "Average (all)"; do
+  check "table row $row" grep -q "^$row " "$work/table.txt"
+done
+check "labelling accuracy printed" grep -q "^left/right labels right in" "$work/table.txt"
+check "contact accuracy printed" grep -q "^contact state right in" "$work/table.txt"
+check "figures finite, all-frames average below the 1.6 m guard" /usr/bin/python3 - "$work/table.txt" <<'PY'
+import math, sys
+rows = {}
+for line in open(sys.argv[1]):
+    if '(' in line and line.split('(')[0].strip() in ('Right', 'Left', 'Average'):
+        name, rest = line.split(')', 1)
+        vals = [float(v) for v in rest.split()[:2]]
+        rows[name + ')'] = vals
+assert len(rows) == 9, rows
+assert all(math.isfinite(v) and v >= 0 for vs in rows.values() for v in vs), rows
+assert rows['Average (all)'][0] < 1.6, rows['Average (all)']
+assert rows['Average (all)'][1] <= rows['Average (all)'][0] + 1e-9
+PY
+"$niw" track "$work/frames.csv" -o "$work/feet2.csv" 2>/dev/null
+check "seeded runs identical" cmp -s "$work/feet.csv" "$work/feet2.csv"
+"$niw" track "$work/frames.csv" --seed 2 -o "$work/feet3.csv" 2>/dev/null
+check "another seed differs" sh -c "! cmp -s '$work/feet.csv' '$work/feet3.csv'"
+"$niw" track - <"$work/frames.csv" >"$work/feet4.csv" 2>/dev/null
+check "stdin and stdout" cmp -s "$work/feet.csv" "$work/feet4.csv"
+
+# --- bad input: one line, exit 2 ------------------------------------------------------
+bad() {  # bad NAME FILE [ARGS...]
+  local name=$1 file=$2; shift 2
+  "$niw" track "$file" "$@" >/dev/null 2>"$work/err.txt"
+  local rc=$?
+  check "$name: exit 2" test $rc -eq 2
+  check "$name: one line" test "$(wc -l <"$work/err.txt")" -eq 1
+}
+head -3 "$work/frames.csv" >"$work/short.csv"
+sed -i '3s/,[^,]*$//' "$work/short.csv"
+bad "wrong frame width" "$work/short.csv"
+head -3 "$work/frames.csv" | sed '3s/^\([^,]*\),[^,]*,/\1,nan,/' >"$work/nan.csv"
+bad "NaN value" "$work/nan.csv"
+bad "missing file" "$work/none.csv"
+bad "bad particles" "$work/frames.csv" --particles 0
+bad "unknown option" "$work/frames.csv" --frobnicate
+{ head -1 "$work/frames.csv"; sed -n 30p "$work/frames.csv"; sed -n 20p "$work/frames.csv"; sed -n 31p "$work/frames.csv"; } >"$work/back.csv"
+"$niw" track "$work/back.csv" -o "$work/back_out.csv" 2>"$work/err.txt"
+check "time going backwards: exit 0, frame skipped" sh -c "test \$? -eq 0 && grep -q 'skipped 1' '$work/err.txt'"
+check "time going backwards: one row per frame" test "$(wc -l <"$work/back_out.csv")" -eq 4
+
+echo "track_cli: $fails failed"
+[ "$fails" -eq 0 ]
