@@ -1,6 +1,7 @@
 // Particle-updates per second of the SIR foot tracker (niw/track/sir.hpp): one update is
 // one particle weighted (H and S), resampled, propagated and roughened for one frame.
-// Frames of a simulated walk at 20 Hz with 1%-of-body-weight sensor noise.
+// Frames of a simulated walk at 20 Hz with 1%-of-body-weight sensor noise; the faithful
+// filter and the improved one (SirConfig::improved()).
 #include <benchmark/benchmark.h>
 
 #include <vector>
@@ -25,7 +26,7 @@ void BM_SirUpdate(benchmark::State& state)
         sim.frame(n, frame);
         frames.push_back(frame);
     }
-    niw::track::SirConfig c;
+    niw::track::SirConfig c = state.range(1) ? niw::track::SirConfig::improved() : niw::track::SirConfig{};
     c.particles = static_cast<int>(state.range(0));
     niw::track::SirTracker tracker(g, c);
     double t = 0.0;
@@ -40,6 +41,7 @@ void BM_SirUpdate(benchmark::State& state)
     state.counters["particle_updates_per_s"] =
         benchmark::Counter(static_cast<double>(state.iterations()) * c.particles, benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_SirUpdate)->Arg(200)->Arg(1000)->Arg(10000);
+// Second argument: 0 the faithful filter, 1 SirConfig::improved().
+BENCHMARK(BM_SirUpdate)->ArgNames({"particles", "improved"})->ArgsProduct({{200, 1000, 10000}, {0, 1}});
 
 }  // namespace

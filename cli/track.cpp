@@ -51,6 +51,25 @@ noise 0.3048 cm and 0.003048 rad, gamma 0.9, alpha 0.55, delta 0.55.
   --literal-gamma     Gamma exactly as printed in the seed (see niw/track/sir.hpp)
   --inverse-distance  corner forces by the seed's inverse-distance formula instead of
                       the tile's static equilibrium
+  --improved          every improvement on the seed (issue 4; niw/track/sir.hpp): the
+                      switches below with --power 50 --reading-floor 2 --mean
+                      --restart 0.5; options after it change its settings
+  --gait              gait-aware swing: a foot in the air moves towards its landing, one
+                      step (0.65 m) ahead of the foot on the floor along the heading
+  --swing-time S      time constant of that approach (default 0.12 s)
+  --swing-sigma M     noise of the swing per frame (default 0.02 m)
+  --log-weights       weights as logarithms
+  --systematic        systematic resampling when the effective sample size < N/2
+  --limits            kinematic limits: feet at most 1 m apart, left -0.02..0.45 m left
+                      of right across the heading
+  --power K           weights use S^K (default 1, as in the seed)
+  --reading-floor N   readings at or below N newtons count as 0 (default 0)
+  --mean              the estimate is the cloud's weighted mean, not the MAP particle
+  --restart S         after S seconds of an empty floor start afresh on the next step,
+                      heading to the floor's centre (default 0: never)
+  --compare           with --truth: run the faithful and the improved filter (each with
+                      its defaults and the other options given) and print their Table
+                      3.1 side by side; the CSV is the one selected
   --help              this text
 
 Bad input (a row without 145 values, a value that is not a number) gives a one-line
@@ -62,7 +81,28 @@ struct Options {
     track::SirConfig sir;
     track::InitialPose init;
     std::string in, out, truth;
+    bool compare = false;
 };
+
+// The improvements' settings (niw/track/sir.hpp) from SirConfig::improved(), or the seed's.
+void set_improvements(track::SirConfig& c, bool on)
+{
+    const track::SirConfig s = on ? track::SirConfig::improved() : track::SirConfig{};
+    c.gait_swing = s.gait_swing;
+    c.log_weights = s.log_weights;
+    c.systematic_resampling = s.systematic_resampling;
+    c.kinematic_limits = s.kinematic_limits;
+    c.likelihood_power = s.likelihood_power;
+    c.reading_floor_n = s.reading_floor_n;
+    c.mean_estimate = s.mean_estimate;
+    c.restart_after_s = s.restart_after_s;
+}
+
+bool any_improvement(const track::SirConfig& c)
+{
+    return c.gait_swing || c.log_weights || c.systematic_resampling || c.kinematic_limits || c.likelihood_power != 1.0 ||
+           c.reading_floor_n != 0.0 || c.mean_estimate || c.restart_after_s != 0.0;
+}
 
 Options parse(int argc, char** argv)
 {
@@ -92,6 +132,30 @@ Options parse(int argc, char** argv)
             o.sir.literal_gamma = true;
         } else if (a == "--inverse-distance") {
             o.sir.corners = track::CornerModel::inverse_distance;
+        } else if (take_option(argc, argv, i, "--power", v)) {
+            o.sir.likelihood_power = parse_number("--power", v);
+        } else if (take_option(argc, argv, i, "--reading-floor", v)) {
+            o.sir.reading_floor_n = parse_number("--reading-floor", v);
+        } else if (take_option(argc, argv, i, "--swing-time", v)) {
+            o.sir.swing_time_s = parse_number("--swing-time", v);
+        } else if (take_option(argc, argv, i, "--swing-sigma", v)) {
+            o.sir.swing_sigma_m = parse_number("--swing-sigma", v);
+        } else if (take_option(argc, argv, i, "--restart", v)) {
+            o.sir.restart_after_s = parse_number("--restart", v);
+        } else if (a == "--mean") {
+            o.sir.mean_estimate = true;
+        } else if (a == "--improved") {
+            set_improvements(o.sir, true);
+        } else if (a == "--gait") {
+            o.sir.gait_swing = true;
+        } else if (a == "--log-weights") {
+            o.sir.log_weights = true;
+        } else if (a == "--systematic") {
+            o.sir.systematic_resampling = true;
+        } else if (a == "--limits") {
+            o.sir.kinematic_limits = true;
+        } else if (a == "--compare") {
+            o.compare = true;
         } else if (take_option(argc, argv, i, "--truth", v)) {
             o.truth = v;
         } else if (take_option(argc, argv, i, "-o", v)) {
@@ -101,6 +165,7 @@ Options parse(int argc, char** argv)
         }
     }
     if (!have_in) throw UsageError{"no input: give a frames CSV, or - for stdin"};
+    if (o.compare && o.truth.empty()) throw UsageError{"--compare: needs --truth"};
     if (const char* why = track::validate(o.sir)) throw UsageError{why};
     return o;
 }
@@ -196,18 +261,21 @@ struct Closer {
 
 // Seed Table 3.1 and the labelling and contact scores of `est` against `truth` (row by
 // row; the shorter decides).
-void score(const std::vector<FeetRow>& est, const std::vector<FeetRow>& truth, double rate_hz)
-{
-    const std::size_t n = std::min(est.size(), truth.size());
-    if (n == 0) {
-        std::fprintf(stderr, "niw track: no frames to score\n");
-        return;
-    }
-    const int shift = static_cast<int>(std::lround(0.5 * rate_hz));  // 10 samples at 20 Hz
-    // [foot][0 no contact, 1 contact, 2 all]: sums of squared error and counts.
-    double se[2][3] = {}, sw[2][3] = {};
+struct Scores {
+    // [foot 0 left, 1 right][0 no contact, 1 contact, 2 all]: RMS error and windowed RMS.
+    double rms[2][3] = {}, windowed[2][3] = {};
     long count[2][3] = {};
-    long labels_ok = 0, contact_ok = 0;
+    long labels_ok = 0, contact_ok = 0, frames = 0;
+    int shift = 0;
+};
+
+Scores score(const std::vector<FeetRow>& est, const std::vector<FeetRow>& truth, double rate_hz)
+{
+    Scores r;
+    const std::size_t n = std::min(est.size(), truth.size());
+    r.frames = static_cast<long>(n);
+    r.shift = static_cast<int>(std::lround(0.5 * rate_hz));  // 10 samples at 20 Hz
+    double se[2][3] = {}, sw[2][3] = {};
     const auto dist2 = [](const FeetRow& a, int fa, const FeetRow& b, int fb) {
         const double dx = a.x[fa] - b.x[fb], dy = a.y[fa] - b.y[fb];
         return dx * dx + dy * dy;
@@ -215,35 +283,104 @@ void score(const std::vector<FeetRow>& est, const std::vector<FeetRow>& truth, d
     for (std::size_t t = 0; t < n; ++t) {
         const FeetRow& e = est[t];
         const FeetRow& g = truth[t];
-        if (dist2(e, 0, g, 0) + dist2(e, 1, g, 1) <= dist2(e, 0, g, 1) + dist2(e, 1, g, 0)) ++labels_ok;
+        if (dist2(e, 0, g, 0) + dist2(e, 1, g, 1) <= dist2(e, 0, g, 1) + dist2(e, 1, g, 0)) ++r.labels_ok;
         for (int f = 0; f < 2; ++f) {
-            contact_ok += e.contact[f] == g.contact[f];
+            r.contact_ok += e.contact[f] == g.contact[f];
             const double d2 = dist2(e, f, g, f);
             double best = d2;
-            const long lo = std::max<long>(0, static_cast<long>(t) - shift);
-            const long hi = std::min<long>(static_cast<long>(n) - 1, static_cast<long>(t) + shift);
+            const long lo = std::max<long>(0, static_cast<long>(t) - r.shift);
+            const long hi = std::min<long>(static_cast<long>(n) - 1, static_cast<long>(t) + r.shift);
             for (long s = lo; s <= hi; ++s) best = std::min(best, dist2(e, f, truth[static_cast<std::size_t>(s)], f));
             for (int k : {g.contact[f] ? 1 : 0, 2}) {
                 se[f][k] += d2;
                 sw[f][k] += best;
-                ++count[f][k];
+                ++r.count[f][k];
             }
         }
     }
-    const auto rms = [&](double s, long c) { return c > 0 ? std::sqrt(s / static_cast<double>(c)) : NAN; };
-    std::fprintf(stderr, "Foot                  Error (m)  Windowed error (m)   frames\n");
+    for (int f = 0; f < 2; ++f)
+        for (int k = 0; k < 3; ++k) {
+            const long c = r.count[f][k];
+            r.rms[f][k] = c > 0 ? std::sqrt(se[f][k] / static_cast<double>(c)) : NAN;
+            r.windowed[f][k] = c > 0 ? std::sqrt(sw[f][k] / static_cast<double>(c)) : NAN;
+        }
+    return r;
+}
+
+// Table 3.1's rows for one filter, or for two side by side (names over the columns).
+void print_scores(const Scores* s, const char* const* names, int filters)
+{
+    if (s[0].frames == 0) {
+        std::fprintf(stderr, "niw track: no frames to score\n");
+        return;
+    }
+    if (filters == 1) {
+        std::fprintf(stderr, "Foot                  Error (m)  Windowed error (m)   frames\n");
+    } else {
+        std::fprintf(stderr, "%-22s", "");
+        for (int k = 0; k < filters; ++k) std::fprintf(stderr, " %-30s", names[k]);
+        std::fprintf(stderr, "\nFoot                 ");
+        for (int k = 0; k < filters; ++k) std::fprintf(stderr, " Error (m)  Windowed error (m) ");
+        std::fprintf(stderr, "  frames\n");
+    }
     const char* kind[3] = {"no contact", "contact", "all"};
     for (int k = 0; k < 3; ++k) {
-        const double er = rms(se[1][k], count[1][k]), el = rms(se[0][k], count[0][k]);
-        const double wr = rms(sw[1][k], count[1][k]), wl = rms(sw[0][k], count[0][k]);
-        std::fprintf(stderr, "Right (%s)%*s %9.4f  %18.4f   %6ld\n", kind[k], 14 - static_cast<int>(std::strlen(kind[k])), "", er, wr, count[1][k]);
-        std::fprintf(stderr, "Left (%s)%*s %9.4f  %18.4f   %6ld\n", kind[k], 15 - static_cast<int>(std::strlen(kind[k])), "", el, wl, count[0][k]);
-        std::fprintf(stderr, "Average (%s)%*s %9.4f  %18.4f\n", kind[k], 12 - static_cast<int>(std::strlen(kind[k])), "", (er + el) / 2.0, (wr + wl) / 2.0);
+        for (int row = 0; row < 3; ++row) {  // right, left, average
+            static const char* const who[3] = {"Right", "Left", "Average"};
+            char label[32];
+            std::snprintf(label, sizeof label, "%s (%s)", who[row], kind[k]);
+            std::fprintf(stderr, "%-21s", label);
+            for (int m = 0; m < filters; ++m) {
+                const double e = row == 2 ? (s[m].rms[1][k] + s[m].rms[0][k]) / 2.0 : s[m].rms[row == 0 ? 1 : 0][k];
+                const double w =
+                    row == 2 ? (s[m].windowed[1][k] + s[m].windowed[0][k]) / 2.0 : s[m].windowed[row == 0 ? 1 : 0][k];
+                std::fprintf(stderr, " %9.4f  %18.4f ", e, w);
+            }
+            if (row < 2) std::fprintf(stderr, "  %6ld", s[0].count[row == 0 ? 1 : 0][k]);
+            std::fprintf(stderr, "\n");
+        }
     }
-    std::fprintf(stderr, "left/right labels right in %.1f%% of frames (%ld of %zu)\n", 100.0 * labels_ok / n, labels_ok, n);
-    std::fprintf(stderr, "contact state right in %.1f%% of foot-frames (%ld of %zu)\n", 100.0 * contact_ok / (2.0 * n),
-                 contact_ok, 2 * n);
-    std::fprintf(stderr, "(windowed: best match within +-%d samples; rate %g Hz)\n", shift, rate_hz);
+    const double n = static_cast<double>(s[0].frames);
+    std::fprintf(stderr, "left/right labels right in");
+    for (int m = 0; m < filters; ++m)
+        std::fprintf(stderr, "%s %.1f%% of frames (%ld of %ld)%s", m ? " |" : "", 100.0 * s[m].labels_ok / n,
+                     s[m].labels_ok, s[m].frames, filters > 1 ? (m ? " improved" : " faithful") : "");
+    std::fprintf(stderr, "\ncontact state right in");
+    for (int m = 0; m < filters; ++m)
+        std::fprintf(stderr, "%s %.1f%% of foot-frames (%ld of %ld)%s", m ? " |" : "", 100.0 * s[m].contact_ok / (2.0 * n),
+                     s[m].contact_ok, 2 * s[m].frames, filters > 1 ? (m ? " improved" : " faithful") : "");
+    std::fprintf(stderr, "\n(windowed: best match within +-%d samples)\n", s[0].shift);
+}
+
+// Runs one filter over the frames: one row per frame (before the first loaded frame the
+// starting pose with contact 0; a skipped frame repeats the last estimate).
+std::vector<FeetRow> run_filter(const floor::Geometry& g, const track::SirConfig& c, const track::InitialPose& init,
+                                const std::vector<double>& times, const std::vector<float>& frames, long& skipped)
+{
+    track::SirTracker tracker(g, c, init);
+    const std::size_t m = static_cast<std::size_t>(g.sensors());
+    track::Estimate current;
+    for (int f = 0; f < 2; ++f) {
+        const double side = f == 0 ? 1.0 : -1.0, half = init.stance_m / 2.0;
+        current.feet[f] = {init.x_m - side * std::sin(init.theta_rad) * half,
+                           init.y_m + side * std::cos(init.theta_rad) * half, init.theta_rad, false};
+    }
+    std::vector<FeetRow> est;
+    est.reserve(times.size());
+    skipped = 0;
+    for (std::size_t n = 0; n < times.size(); ++n) {
+        const track::FrameStatus s = tracker.update(times[n], std::span<const float>(frames.data() + n * m, m));
+        if (s == track::FrameStatus::ok) current = tracker.estimate();
+        else if (s != track::FrameStatus::waiting) ++skipped;
+        FeetRow r;
+        r.t = times[n];
+        for (int f = 0; f < 2; ++f) {
+            const track::FootEstimate& e = current.feet[f];
+            r.x[f] = e.x_m, r.y[f] = e.y_m, r.theta[f] = e.theta_rad, r.contact[f] = e.contact;
+        }
+        est.push_back(r);
+    }
+    return est;
 }
 
 }  // namespace
@@ -255,7 +392,7 @@ int track(int argc, char** argv)
     const floor::Geometry g = floor::niw_floor();
     std::FILE* in = open_input(o.in);
     Closer close_in{in};
-    NumberCsv frames(in, o.in == "-" ? std::string("stdin") : o.in, static_cast<std::size_t>(g.sensors() + 1), "t,");
+    NumberCsv csv(in, o.in == "-" ? std::string("stdin") : o.in, static_cast<std::size_t>(g.sensors() + 1), "t,");
 
     std::vector<FeetRow> truth;
     if (!o.truth.empty()) {
@@ -276,65 +413,67 @@ int track(int argc, char** argv)
         }
     }
 
-    track::InitialPose init = o.init;
-    track::SirTracker tracker(g, o.sir, init);
+    const track::InitialPose init = o.init;
+    const std::size_t m = static_cast<std::size_t>(g.sensors());
+    std::vector<double> times, row(m + 1);
+    std::vector<float> frames;
+    while (csv.row(row)) {
+        for (std::size_t i = 0; i < m; ++i) {
+            if (!std::isfinite(row[i + 1]))
+                throw UsageError{(o.in == "-" ? std::string("stdin") : o.in) + " line " + std::to_string(csv.line()) +
+                                 ": a value that is not finite"};
+            frames.push_back(static_cast<float>(row[i + 1]));
+        }
+        times.push_back(row[0]);
+    }
+    if (!o.truth.empty() && truth.size() != times.size())
+        throw UsageError{o.truth + ": " + std::to_string(truth.size()) + " rows for " + std::to_string(times.size()) + " frames"};
+
+    long skipped = 0;
+    const std::vector<FeetRow> est = run_filter(g, o.sir, init, times, frames, skipped);
     std::FILE* out = open_output(o.out);
     Closer close_out{out};
-    std::fputs("t,left_x,left_y,left_theta,left_contact,right_x,right_y,right_theta,right_contact\n", out);
-
-    std::vector<double> row(static_cast<std::size_t>(g.sensors() + 1));
-    std::vector<float> frame(static_cast<std::size_t>(g.sensors()));
-    std::vector<FeetRow> est;
-    long skipped = 0;
-    double t_first = 0.0, t_last = 0.0;
-    // Before the first loaded frame: the starting pose, feet stance/2 either side.
-    track::Estimate current;
-    for (int f = 0; f < 2; ++f) {
-        const double side = f == 0 ? 1.0 : -1.0, half = init.stance_m / 2.0;
-        current.feet[f] = {init.x_m - side * std::sin(init.theta_rad) * half,
-                           init.y_m + side * std::cos(init.theta_rad) * half, init.theta_rad, false};
-    }
-    std::string line;
-    while (frames.row(row)) {
-        for (std::size_t i = 0; i < frame.size(); ++i) {
-            if (!std::isfinite(row[i + 1]))
-                throw UsageError{(o.in == "-" ? std::string("stdin") : o.in) + " line " + std::to_string(frames.line()) +
-                                 ": a value that is not finite"};
-            frame[i] = static_cast<float>(row[i + 1]);
-        }
-        const track::FrameStatus s = tracker.update(row[0], frame);
-        if (s == track::FrameStatus::ok) current = tracker.estimate();
-        else if (s != track::FrameStatus::waiting) ++skipped;
-        if (est.empty()) t_first = row[0];
-        t_last = row[0];
-        FeetRow r;
-        r.t = row[0];
-        line.clear();
-        put(line, row[0], 6);
+    std::string line = "t,left_x,left_y,left_theta,left_contact,right_x,right_y,right_theta,right_contact\n";
+    for (const FeetRow& r : est) {
+        put(line, r.t, 6);
         for (int f = 0; f < 2; ++f) {
-            const track::FootEstimate& e = current.feet[f];
-            r.x[f] = e.x_m, r.y[f] = e.y_m, r.theta[f] = e.theta_rad, r.contact[f] = e.contact;
             line += ',';
-            put(line, e.x_m, 6);
+            put(line, r.x[f], 6);
             line += ',';
-            put(line, e.y_m, 6);
+            put(line, r.y[f], 6);
             line += ',';
-            put(line, e.theta_rad, 6);
-            line += e.contact ? ",1" : ",0";
+            put(line, r.theta[f], 6);
+            line += r.contact[f] ? ",1" : ",0";
         }
         line += '\n';
-        std::fwrite(line.data(), 1, line.size(), out);
-        est.push_back(r);
+        if (line.size() > 65536) {
+            std::fwrite(line.data(), 1, line.size(), out);
+            line.clear();
+        }
     }
+    std::fwrite(line.data(), 1, line.size(), out);
     if (std::fflush(out) != 0 || std::ferror(out))
         throw std::runtime_error("cannot write '" + (o.out.empty() ? std::string("-") : o.out) + "': " + std::strerror(errno));
-    const double rate = est.size() > 1 && t_last > t_first ? (est.size() - 1) / (t_last - t_first) : 20.0;
-    std::fprintf(stderr, "niw track: frames %zu, skipped %ld, particles %d, seed %llu\n", est.size(), skipped,
-                 o.sir.particles, static_cast<unsigned long long>(o.sir.seed));
+    const double t_first = times.empty() ? 0.0 : times.front(), t_last = times.empty() ? 0.0 : times.back();
+    const double rate = times.size() > 1 && t_last > t_first ? (times.size() - 1) / (t_last - t_first) : 20.0;
+    const bool improved = any_improvement(o.sir);
+    std::fprintf(stderr, "niw track: frames %zu, skipped %ld, particles %d, seed %llu%s\n", est.size(), skipped,
+                 o.sir.particles, static_cast<unsigned long long>(o.sir.seed), improved ? ", improved" : "");
     if (!o.truth.empty()) {
-        if (truth.size() != est.size())
-            throw UsageError{o.truth + ": " + std::to_string(truth.size()) + " rows for " + std::to_string(est.size()) + " frames"};
-        score(est, truth, rate);
+        if (!o.compare) {
+            const Scores s = score(est, truth, rate);
+            print_scores(&s, nullptr, 1);
+        } else {
+            // The other filter: the same options with the improvements off, or all on.
+            track::SirConfig faithful = o.sir, better = o.sir;
+            set_improvements(faithful, false);
+            set_improvements(better, true);
+            long other_skipped = 0;
+            const std::vector<FeetRow> other = run_filter(g, improved ? faithful : better, init, times, frames, other_skipped);
+            const Scores s[2] = {score(improved ? other : est, truth, rate), score(improved ? est : other, truth, rate)};
+            const char* const names[2] = {"faithful (Table 3.2)", "improved"};
+            print_scores(s, names, 2);
+        }
     }
     return 0;
 }

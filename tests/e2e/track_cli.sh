@@ -43,6 +43,32 @@ assert all(math.isfinite(v) and v >= 0 for vs in rows.values() for v in vs), row
 assert rows['Average (all)'][0] < 1.6, rows['Average (all)']
 assert rows['Average (all)'][1] <= rows['Average (all)'][0] + 1e-9
 PY
+# The improvements (issue 4): --improved runs, --compare prints both tables side by side.
+# Measured (sim seed 1): all-frames average RMS faithful 1.29 m, improved 0.46 m (sim
+# seeds 2, 3: 1.29 / 0.44 and 1.38 / 0.47 m); with contact 0.81 / 0.27 m. The guards
+# below (improved under 0.7 m and under half the faithful figure) are regression guards,
+# not the issue's targets (0.10 m all frames), which are not met yet.
+"$niw" track "$work/frames.csv" --truth "$work/truth.csv" --improved -o "$work/feet_i.csv" 2>"$work/table_i.txt"
+check "--improved exits 0" test $? -eq 0
+check "--improved: one row per frame" test "$(wc -l <"$work/feet_i.csv")" -eq "$(wc -l <"$work/frames.csv")"
+check "--improved differs from the faithful filter" sh -c "! cmp -s '$work/feet.csv' '$work/feet_i.csv'"
+"$niw" track "$work/frames.csv" --truth "$work/truth.csv" --compare -o "$work/feet_c.csv" 2>"$work/table_c.txt"
+check "--compare exits 0" test $? -eq 0
+cat "$work/table_c.txt"
+check "--compare writes the selected (faithful) filter's CSV" cmp -s "$work/feet.csv" "$work/feet_c.csv"
+check "--compare names both filters" sh -c "grep -q 'faithful (Table 3.2)' '$work/table_c.txt' && grep -q 'improved' '$work/table_c.txt'"
+check "--compare: both columns finite, the same as the single runs" /usr/bin/python3 - "$work/table.txt" "$work/table_i.txt" "$work/table_c.txt" <<'PY'
+import math, sys
+def avg_all(path, col):
+    for line in open(path):
+        if line.startswith('Average (all)'):
+            return [float(v) for v in line.split(')', 1)[1].split()][col]
+f, i = avg_all(sys.argv[1], 0), avg_all(sys.argv[2], 0)
+cf, ci = avg_all(sys.argv[3], 0), avg_all(sys.argv[3], 2)
+assert all(math.isfinite(v) for v in (f, i, cf, ci)), (f, i, cf, ci)
+assert abs(cf - f) < 1e-9 and abs(ci - i) < 1e-9, (f, i, cf, ci)
+assert i < 0.7 and i < f / 2, (f, i)
+PY
 "$niw" track "$work/frames.csv" -o "$work/feet2.csv" 2>/dev/null
 check "seeded runs identical" cmp -s "$work/feet.csv" "$work/feet2.csv"
 "$niw" track "$work/frames.csv" --seed 2 -o "$work/feet3.csv" 2>/dev/null
@@ -66,6 +92,7 @@ bad "NaN value" "$work/nan.csv"
 bad "missing file" "$work/none.csv"
 bad "bad particles" "$work/frames.csv" --particles 0
 bad "unknown option" "$work/frames.csv" --frobnicate
+bad "--compare without --truth" "$work/frames.csv" --compare
 { head -1 "$work/frames.csv"; sed -n 30p "$work/frames.csv"; sed -n 20p "$work/frames.csv"; sed -n 31p "$work/frames.csv"; } >"$work/back.csv"
 "$niw" track "$work/back.csv" -o "$work/back_out.csv" 2>"$work/err.txt"
 check "time going backwards: exit 0, frame skipped" sh -c "test \$? -eq 0 && grep -q 'skipped 1' '$work/err.txt'"

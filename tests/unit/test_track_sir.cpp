@@ -3,9 +3,12 @@
 // allocation per frame. With Table 3.2's values the faithful filter keeps standing feet
 // but loses a walking one (its swing drift of 3 mm per step cannot carry a particle to the
 // next footfall 1.3 m ahead) and does not reliably converge from a wide prior; the two
-// DISABLED_ tests state those targets and the figures measured.
+// DISABLED_ tests state those targets and the figures measured. The improvements of issue
+// 4 (SirConfig::improved(), each switchable) are tested against the same walks; the walk
+// target is not met by them either (its DISABLED_ test states the figure).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -204,6 +207,148 @@ TEST(TrackSir, DISABLED_WalkConverges)
     // Measured with Table 3.2's values: on the floor the feet are lost by the first
     // swing (errors of 0.5 to 1 m); kept as the target for the improved filter.
     const TrackRun r = run(sim_params(FloorScript::cross, 4.0), SirConfig{});
+    double se = 0.0;
+    int n = 0;
+    for (std::size_t k = 20; k < r.est.size(); ++k)
+        for (int f = 0; f < 2; ++f)
+            if (r.truth[k][f].contact) se += std::pow(foot_error(r.est[k], r.truth[k], f), 2), ++n;
+    ASSERT_GT(n, 0);
+    EXPECT_LT(std::sqrt(se / n), 0.10);
+}
+
+// --- the improvements of issue 4 (each switchable, off in the faithful defaults) -------
+
+TEST(TrackSirImproved, SwitchesOffByDefaultAllOnInImproved)
+{
+    const SirConfig f;
+    EXPECT_FALSE(f.gait_swing || f.log_weights || f.systematic_resampling || f.kinematic_limits);
+    const SirConfig i = SirConfig::improved();
+    EXPECT_TRUE(i.gait_swing && i.log_weights && i.systematic_resampling && i.kinematic_limits && i.mean_estimate);
+    EXPECT_EQ(f.likelihood_power, 1.0);
+    EXPECT_EQ(f.reading_floor_n, 0.0);
+    EXPECT_EQ(f.restart_after_s, 0.0);
+    EXPECT_FALSE(f.mean_estimate);
+    EXPECT_EQ(i.particles, f.particles);
+    EXPECT_DOUBLE_EQ(i.delta, f.delta);
+    EXPECT_EQ(niw::track::validate(i), nullptr);
+    SirConfig bad = i;
+    bad.ess_fraction = 0.0;
+    EXPECT_NE(niw::track::validate(bad), nullptr);
+    bad = i;
+    bad.min_width_m = bad.max_width_m;
+    EXPECT_NE(niw::track::validate(bad), nullptr);
+    bad = i;
+    bad.swing_time_s = 0.0;
+    EXPECT_THROW(SirTracker(kFloor, bad), std::invalid_argument);
+}
+
+TEST(TrackSirImproved, EachSwitchAloneAndAllTogetherRunSeededAndFinite)
+{
+    const FloorSimParams p = sim_params(FloorScript::cross, 3.0);
+    const SirConfig all = SirConfig::improved();
+    for (int k = 0; k < 9; ++k) {
+        SirConfig c = k == 8 ? all : SirConfig{};
+        if (k == 0) c.gait_swing = true;
+        if (k == 1) c.log_weights = true;
+        if (k == 2) c.systematic_resampling = true;
+        if (k == 3) c.kinematic_limits = true;
+        if (k == 4) c.likelihood_power = all.likelihood_power;
+        if (k == 5) c.reading_floor_n = all.reading_floor_n;
+        if (k == 6) c.mean_estimate = true;
+        if (k == 7) c.restart_after_s = all.restart_after_s;
+        const TrackRun a = run(p, c), b = run(p, c);
+        ASSERT_EQ(a.est.size(), b.est.size());
+        for (std::size_t n = 0; n < a.est.size(); ++n)
+            for (int f = 0; f < 2; ++f) {
+                ASSERT_TRUE(std::isfinite(a.est[n].feet[f].x_m) && std::isfinite(a.est[n].feet[f].y_m)) << k;
+                EXPECT_EQ(a.est[n].feet[f].x_m, b.est[n].feet[f].x_m) << k;
+                EXPECT_EQ(a.est[n].feet[f].contact, b.est[n].feet[f].contact) << k;
+            }
+    }
+}
+
+TEST(TrackSirImproved, LogWeightsAloneHoldAStandingWalker)
+{
+    // Log-domain weights with the seed's resampling every frame: the same distribution of
+    // draws, so a standing walker is held as well as by the faithful filter.
+    SirConfig c;
+    c.log_weights = true;
+    const TrackRun r = run(sim_params(FloorScript::stand, 6.0), c);
+    const std::size_t b = r.est.size() - 1;
+    for (int f = 0; f < 2; ++f) EXPECT_LT(foot_error(r.est[b], r.truth[b], f), 0.15) << "foot " << f;
+}
+
+TEST(TrackSirImproved, StandingWalkerDoesNotDrift)
+{
+    // Measured (sim seed 1, 10 s): all-frames average RMS 0.020 m, the faithful 0.076 m.
+    const TrackRun r = run(sim_params(FloorScript::stand, 10.0), SirConfig::improved());
+    const std::size_t a = 40, b = r.est.size() - 1;
+    for (int f = 0; f < 2; ++f) {
+        EXPECT_LT(foot_error(r.est[b], r.truth[b], f), 0.10) << "foot " << f;
+        const double moved = std::hypot(r.est[b].feet[f].x_m - r.est[a].feet[f].x_m, r.est[b].feet[f].y_m - r.est[a].feet[f].y_m);
+        EXPECT_LT(moved, 0.05) << "foot " << f << " drifted";
+    }
+    EXPECT_GT(r.est[b].feet[0].y_m, r.est[b].feet[1].y_m);
+    EXPECT_TRUE(r.est[b].feet[0].contact && r.est[b].feet[1].contact);
+}
+
+TEST(TrackSirImproved, RestartsWhenTheWalkerComesBack)
+{
+    // cross walks off the floor (~2.3 s) and back in (~5.2 s) the other way; the faithful
+    // cloud stays where the walker left, the improved one starts afresh heading in.
+    const TrackRun r = run(sim_params(FloorScript::cross, 7.0), SirConfig::improved());
+    const std::size_t k = static_cast<std::size_t>(6.4 * 20);  // both feet down near x 0.6 and 1.2
+    ASSERT_GT(r.est.size(), k);
+    for (int f = 0; f < 2; ++f) EXPECT_LT(foot_error(r.est[k], r.truth[k], f), 0.45) << "foot " << f;
+}
+
+TEST(TrackSirImproved, BeatsTheFaithfulFilterOnAWalk)
+{
+    // The unit-test walk of DISABLED_WalkConverges (cross, 4 s, contact frames from 1 s).
+    // Measured: improved 0.139 m (sim seeds 2..5: 0.145, 0.192, 0.177, 0.207), faithful
+    // 0.968 m. Regression guards, not the target (0.10 m, still disabled below).
+    const auto contact_rms = [](const TrackRun& r) {
+        double se = 0.0;
+        int n = 0;
+        for (std::size_t k = 20; k < r.est.size(); ++k)
+            for (int f = 0; f < 2; ++f)
+                if (r.truth[k][f].contact) se += std::pow(foot_error(r.est[k], r.truth[k], f), 2), ++n;
+        return std::sqrt(se / std::max(1, n));
+    };
+    const FloorSimParams p = sim_params(FloorScript::cross, 4.0);
+    const double improved = contact_rms(run(p, SirConfig::improved())), faithful = contact_rms(run(p, SirConfig{}));
+    std::printf("walk, contact frames: improved %.3f m, faithful %.3f m\n", improved, faithful);
+    EXPECT_LT(improved, 0.20);
+    EXPECT_LT(improved, faithful / 3.0);
+}
+
+TEST(TrackSirImproved, NoAllocationPerFrame)
+{
+    FloorSimulator sim(kFloor, sim_params(FloorScript::cross, 2.0));
+    SirConfig c = SirConfig::improved();
+    c.particles = 500;
+    SirTracker tracker(kFloor, c);
+    std::vector<float> frame(static_cast<std::size_t>(kFloor.sensors()));
+    sim.frame(0, frame);
+    tracker.update(0.0, frame);
+    std::vector<std::vector<float>> frames;
+    for (long n = 1; n < sim.frame_count(); ++n) {
+        sim.frame(n, frame);
+        frames.push_back(frame);
+    }
+    niw::test::AllocationCounter count;
+    for (std::size_t n = 0; n < frames.size(); ++n) tracker.update(sim.time_s(static_cast<long>(n) + 1), frames[n]);
+    EXPECT_EQ(count.allocations(), 0u);
+}
+
+TEST(TrackSirImproved, DISABLED_WalkConverges)
+{
+    // The same target as TrackSir.DISABLED_WalkConverges for SirConfig::improved(). Not
+    // met yet: 0.139 m (sim seed 1; seeds 2..5: 0.145, 0.192, 0.177, 0.207 m; 1000
+    // particles: 0.114 m). A foot in the air is seen by nothing (S ignores it), the
+    // midpoint model cannot explain a foot half on a tile or half off the floor, and the
+    // labels swap in 1/3 of the frames.
+    const TrackRun r = run(sim_params(FloorScript::cross, 4.0), SirConfig::improved());
     double se = 0.0;
     int n = 0;
     for (std::size_t k = 20; k < r.est.size(); ++k)

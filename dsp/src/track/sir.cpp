@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -17,6 +18,13 @@ double wrap_angle(double a)
 {
     a = std::remainder(a, 2.0 * std::numbers::pi);
     return a;
+}
+
+// The walker's heading: the circular mean of the two feet's headings.
+template <class M>
+double walker_heading(const M& x, int p)
+{
+    return std::atan2(std::sin(x(2, p)) + std::sin(x(kFootRows + 2, p)), std::cos(x(2, p)) + std::cos(x(kFootRows + 2, p)));
 }
 
 bool positive_finite(double v) { return std::isfinite(v) && v > 0.0; }
@@ -41,7 +49,31 @@ const char* validate(const SirConfig& c)
     if (!nonnegative_finite(c.body_weight_n)) return "body weight: not a finite force >= 0";
     if (!nonnegative_finite(c.start_force_n)) return "start force: not a finite force >= 0";
     if (!positive_finite(c.default_dt_s)) return "default dt: not a positive time";
+    if (!std::isfinite(c.step_length_m) || !std::isfinite(c.step_width_m)) return "step length or width: not finite";
+    if (!positive_finite(c.swing_time_s)) return "swing time: not a positive time";
+    if (!nonnegative_finite(c.swing_sigma_m)) return "swing noise: not a finite sigma >= 0";
+    if (!nonnegative_finite(c.restart_after_s)) return "restart time: not a finite time >= 0";
+    if (!positive_finite(c.likelihood_power)) return "likelihood power: not a positive number";
+    if (!nonnegative_finite(c.reading_floor_n)) return "reading floor: not a finite force >= 0";
+    if (!(c.ess_fraction > 0.0 && c.ess_fraction <= 1.0)) return "ess fraction: not in (0, 1]";
+    if (!positive_finite(c.max_reach_m) || !positive_finite(c.limit_sigma_m)) return "kinematic limits: bad reach or sigma";
+    if (!std::isfinite(c.min_width_m) || !std::isfinite(c.max_width_m) || !(c.min_width_m < c.max_width_m))
+        return "kinematic limits: stance width range empty";
     return nullptr;
+}
+
+SirConfig SirConfig::improved()
+{
+    SirConfig c;
+    c.gait_swing = true;
+    c.log_weights = true;
+    c.systematic_resampling = true;
+    c.kinematic_limits = true;
+    c.likelihood_power = 50.0;
+    c.reading_floor_n = 2.0;
+    c.mean_estimate = true;
+    c.restart_after_s = 0.5;
+    return c;
 }
 
 const char* describe(FrameStatus s)
@@ -83,6 +115,8 @@ void SirTracker::reset()
     std::fill(beta_.begin(), beta_.end(), 0);
     estimate_ = Estimate{};
     started_ = false;
+    restarted_ = false;
+    empty_s_ = 0.0;
     last_t_ = 0.0;
 }
 
@@ -92,14 +126,17 @@ void SirTracker::initialise(std::span<const float> frame)
     if (init_.from_first_frame) {
         double f = 0.0, sx = 0.0, sy = 0.0;
         for (std::size_t i = 0; i < frame.size(); ++i) {
-            const double v = std::max(0.0, static_cast<double>(frame[i]));
+            const double v = z_(static_cast<Eigen::Index>(i));  // negatives and readings under the floor as 0
             f += v;
             sx += v * sensor_pos_[i].x_m;
             sy += v * sensor_pos_[i].y_m;
         }
         if (f > 0.0) mx = sx / f, my = sy / f;
     }
-    const double th = init_.theta_rad, half = init_.stance_m / 2.0;
+    // After a restart (the floor was empty) the walker is taken to come in towards the
+    // floor's centre.
+    const double th = restarted_ ? std::atan2(g_.depth_m() / 2.0 - my, g_.width_m() / 2.0 - mx) : init_.theta_rad;
+    const double half = init_.stance_m / 2.0;
     // Left is to the left of the heading: +half along the normal (-sin, cos).
     const double lx = -std::sin(th) * half, ly = std::cos(th) * half;
     for (int p = 0; p < config_.particles; ++p) {
@@ -115,15 +152,26 @@ void SirTracker::initialise(std::span<const float> frame)
     }
 }
 
-double SirTracker::prior(int p) const
+double SirTracker::log_prior(int p) const
 {
     const double dx = x_(0, p) - x_(kFootRows + 0, p), dy = x_(1, p) - x_(kFootRows + 1, p);
     const double width = std::hypot(dx, dy);
     const double angle = std::abs(wrap_angle(x_(2, p) - x_(kFootRows + 2, p)));
     const double zs = (width - config_.stance_mean_m) / config_.stance_sigma_m;
     const double za = (angle - config_.angle_mean_rad) / config_.angle_sigma_rad;
-    return std::exp(-0.5 * (zs * zs + za * za));
+    double q = zs * zs + za * za;
+    if (config_.kinematic_limits) {
+        const double h = walker_heading(x_, p);
+        const double lateral = -std::sin(h) * dx + std::cos(h) * dy;  // left's offset to the left of right
+        double out = std::max(0.0, width - config_.max_reach_m);
+        out = std::hypot(out, std::max(0.0, config_.min_width_m - lateral));
+        out = std::hypot(out, std::max(0.0, lateral - config_.max_width_m));
+        q += (out / config_.limit_sigma_m) * (out / config_.limit_sigma_m);
+    }
+    return -0.5 * q;
 }
+
+double SirTracker::prior(int p) const { return std::exp(log_prior(p)); }
 
 double SirTracker::similarity(int p, double body_n) const
 {
@@ -183,6 +231,7 @@ void SirTracker::propagate(double dt)
     const double along_gain = config_.gamma + s, across_gain = config_.gamma - s;
     const double a = config_.alpha;
     for (int p = 0; p < config_.particles; ++p) {
+        const double heading = config_.gait_swing ? walker_heading(x_, p) : 0.0;
         // Figure 3.5: no change with probability delta, else one foot's contact flips.
         std::uint8_t& beta = beta_[static_cast<std::size_t>(p)];
         const double u = uniform_(rng_);
@@ -195,6 +244,20 @@ void SirTracker::propagate(double dt)
             if (beta & (1u << foot)) {  // 3.7-3.8 with beta_i = 0: the foot stays, at rest
                 vel_prev = vel;
                 vel.setZero();
+            } else if (config_.gait_swing && (beta & (2u >> foot)) &&
+                       g_.tile_at({x_((1 - foot) * kFootRows, p), x_((1 - foot) * kFootRows + 1, p)}) >= 0) {
+                // Swing towards the landing one step ahead of the foot on the floor.
+                const int other = (1 - foot) * kFootRows;
+                const double side = foot == 0 ? 1.0 : -1.0, ch = std::cos(heading), sh = std::sin(heading);
+                const double tx = x_(other + 0, p) + config_.step_length_m * ch - side * config_.step_width_m * sh;
+                const double ty = x_(other + 1, p) + config_.step_length_m * sh + side * config_.step_width_m * ch;
+                const Eigen::Vector3d wanted((tx - pose(0)) / config_.swing_time_s, (ty - pose(1)) / config_.swing_time_s,
+                                             wrap_angle(heading - pose(2)) / config_.swing_time_s);
+                vel_prev = vel;
+                vel = a * vel + (1.0 - a) * wanted;
+                pose(0) += vel(0) * dt + config_.swing_sigma_m * normal_(rng_);
+                pose(1) += vel(1) * dt + config_.swing_sigma_m * normal_(rng_);
+                pose(2) += vel(2) * dt + config_.noise_sigma_rad * normal_(rng_);
             } else {
                 const Eigen::Vector3d eta(config_.noise_sigma_m * normal_(rng_), config_.noise_sigma_m * normal_(rng_),
                                           config_.noise_sigma_rad * normal_(rng_));
@@ -244,6 +307,24 @@ void SirTracker::resample()
     beta_.swap(beta_scratch_);
 }
 
+void SirTracker::resample_systematic()
+{
+    // cumulative_ holds the running sum of the normalised weights (the last is the total).
+    const int n = config_.particles;
+    const double total = cumulative_(n - 1);
+    const double step = total / n;
+    double target = uniform_(rng_) * step;
+    int k = 0;
+    for (int p = 0; p < n; ++p, target += step) {
+        while (k < n - 1 && cumulative_(k) <= target) ++k;
+        scratch_.col(p) = x_.col(k);
+        beta_scratch_[static_cast<std::size_t>(p)] = beta_[static_cast<std::size_t>(k)];
+    }
+    x_.swap(scratch_);
+    beta_.swap(beta_scratch_);
+    w_.setConstant(config_.log_weights ? 0.0 : 1.0);
+}
+
 FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
 {
     if (frame.size() != static_cast<std::size_t>(g_.sensors())) return FrameStatus::bad_width;
@@ -253,13 +334,23 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
         const double v = frame[i];
         if (!std::isfinite(v)) return FrameStatus::not_finite;
         total += v;
-        z_(static_cast<Eigen::Index>(i)) = std::max(0.0, v);
+        z_(static_cast<Eigen::Index>(i)) = v > config_.reading_floor_n ? v : 0.0;
     }
-    if (started_ && !(t_s > last_t_)) return FrameStatus::time_backwards;
+    if ((started_ || restarted_) && !(t_s > last_t_)) return FrameStatus::time_backwards;
+    if (started_ && config_.restart_after_s > 0.0) {
+        empty_s_ = total < config_.start_force_n ? empty_s_ + (t_s - last_t_) : 0.0;
+        if (empty_s_ >= config_.restart_after_s) {  // the walker has left: start afresh
+            started_ = false;
+            restarted_ = true;
+            empty_s_ = 0.0;
+        }
+    }
+    if (!started_ && restarted_) last_t_ = t_s;
     const double dt = started_ ? t_s - last_t_ : config_.default_dt_s;
     if (!started_) {
         if (!(total >= config_.start_force_n)) return FrameStatus::waiting;
         initialise(frame);
+        w_.setConstant(config_.log_weights ? 0.0 : 1.0);
         started_ = true;
     } else {
         propagate(dt);
@@ -272,9 +363,15 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
 
     int best = 0;
     double best_w = -1.0, best_s = 0.0;
+    const bool keep = config_.systematic_resampling;  // weights accumulate between resamplings
+    best_w = -std::numeric_limits<double>::infinity();
     for (int p = 0; p < config_.particles; ++p) {
         const double s = similarity(p, body_n);
-        w_(p) = prior(p) * s;  // 3.2
+        if (config_.log_weights)
+            w_(p) = (keep ? w_(p) : 0.0) + log_prior(p) +
+                   config_.likelihood_power * std::log(std::max(s, std::numeric_limits<double>::min()));
+        else
+            w_(p) = (keep ? w_(p) : 1.0) * prior(p) * (config_.likelihood_power == 1.0 ? s : std::pow(s, config_.likelihood_power));  // 3.2
         if (w_(p) > best_w) best_w = w_(p), best = p, best_s = s;
     }
     for (int foot = 0; foot < 2; ++foot) {
@@ -285,9 +382,55 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
         e.theta_rad = wrap_angle(x_(o + 2, best));
         e.contact = (beta_[static_cast<std::size_t>(best)] >> foot) & 1u;
     }
+    if (config_.mean_estimate && std::isfinite(best_w) && (config_.log_weights || best_w > 0.0)) {
+        // The weighted mean of the cloud per foot (headings: circular), contact by weight.
+        double sw = 0.0, acc[2][5] = {};
+        for (int p = 0; p < config_.particles; ++p) {
+            const double v = config_.log_weights ? std::exp(w_(p) - best_w) : w_(p) / best_w;
+            sw += v;
+            for (int foot = 0; foot < 2; ++foot) {
+                const int o = foot * kFootRows;
+                acc[foot][0] += v * x_(o + 0, p);
+                acc[foot][1] += v * x_(o + 1, p);
+                acc[foot][2] += v * std::cos(x_(o + 2, p));
+                acc[foot][3] += v * std::sin(x_(o + 2, p));
+                acc[foot][4] += ((beta_[static_cast<std::size_t>(p)] >> foot) & 1u) ? v : 0.0;
+            }
+        }
+        for (int foot = 0; foot < 2; ++foot) {
+            FootEstimate& e = estimate_.feet[static_cast<std::size_t>(foot)];
+            e.x_m = acc[foot][0] / sw;
+            e.y_m = acc[foot][1] / sw;
+            e.theta_rad = std::atan2(acc[foot][3], acc[foot][2]);
+            e.contact = acc[foot][4] > 0.5 * sw;
+        }
+    }
     estimate_.likelihood = best_s;
     estimate_.tracking = true;
-    resample();
+    if (!config_.log_weights && !keep) {
+        resample();
+        return FrameStatus::ok;
+    }
+    // Normalise to the largest weight, then resample (systematically when the effective
+    // sample size is low, or the seed's way every frame).
+    const int n = config_.particles;
+    double sum = 0.0, squares = 0.0;
+    const bool usable = std::isfinite(best_w) && (config_.log_weights || best_w > 0.0);
+    for (int p = 0; p < n; ++p) {
+        double v = 1.0;
+        if (usable) v = config_.log_weights ? std::exp(w_(p) - best_w) : w_(p) / best_w;
+        if (config_.log_weights) w_(p) = usable ? w_(p) - best_w : 0.0;
+        else w_(p) = v;
+        sum += v;
+        squares += v * v;
+        cumulative_(p) = sum;
+    }
+    if (!keep) {
+        for (int p = 0; p < n; ++p) w_(p) = config_.log_weights ? std::exp(w_(p)) : w_(p);
+        resample();
+    } else if (sum * sum < config_.ess_fraction * n * squares) {
+        resample_systematic();
+    }
     return FrameStatus::ok;
 }
 

@@ -54,6 +54,46 @@ struct SirConfig {
     double start_force_n = 50.0; // the filter starts on the first frame carrying this much
     double default_dt_s = 0.05;  // step of the first frame (20 Hz, as in the seed)
     std::uint64_t seed = 1;
+
+    // Improvements on the seed (issue 4), each off here and all on in improved().
+    // 1. Gait-aware swing: a foot in the air while the other is on the floor is drawn
+    //    towards its predicted landing, step_length_m ahead of the other foot along the
+    //    walker's heading (the mean of the feet's headings) and step_width_m to its own
+    //    side, through the velocity state: v <- alpha v + (1 - alpha) (landing - u) /
+    //    swing_time_s, u <- u + v dt + noise of swing_sigma_m (per frame). Its heading
+    //    turns towards the walker's. Without the other foot on the floor it drifts as in
+    //    the seed (nothing to step from).
+    bool gait_swing = false;
+    double step_length_m = 0.65;
+    double step_width_m = 0.12;
+    double swing_time_s = 0.12;
+    double swing_sigma_m = 0.02;
+    // 2. Weights kept as logarithms (no underflow however sharp the prior), and
+    //    systematic resampling only when the effective sample size 1 / sum w^2 falls below
+    //    ess_fraction * particles; between resamplings the weights accumulate.
+    bool log_weights = false;
+    bool systematic_resampling = false;
+    double likelihood_power = 1.0;  // weights use S^power (tempering; 1 in the seed)
+    double reading_floor_n = 0.0;   // readings at or below this count as 0 (sensor noise)
+    double ess_fraction = 0.5;
+    // 3. Kinematic limits as a prior: the feet at most max_reach_m apart, and the left foot
+    //    between min_width_m and max_width_m to the left of the right one (across the
+    //    walker's heading); outside, a Gaussian fall-off of limit_sigma_m per metre.
+    bool kinematic_limits = false;
+    double max_reach_m = 1.0;
+    double min_width_m = -0.02;
+    double max_width_m = 0.45;
+    double limit_sigma_m = 0.02;
+
+    // 4. The estimate is the weighted mean of the cloud (per foot; contact by weighted
+    //    majority) instead of the MAP particle.
+    bool mean_estimate = false;
+    // 5. Restart: after restart_after_s (0: never) with less than start_force_n on the
+    //    floor the walker has left; the next loaded frame starts the filter afresh at its
+    //    centre of pressure, heading towards the floor's centre.
+    double restart_after_s = 0.0;
+
+    static SirConfig improved();  // Table 3.2 with every improvement on
 };
 const char* validate(const SirConfig& c);  // why it is refused, or nullptr
 
@@ -103,6 +143,8 @@ private:
     double similarity(int particle, double body_n) const;
     double prior(int particle) const;
     void resample();
+    void resample_systematic();
+    double log_prior(int particle) const;
     void propagate(double dt);
 
     floor::Geometry g_;
@@ -114,7 +156,7 @@ private:
 
     Eigen::Matrix<double, 18, Eigen::Dynamic> x_, scratch_;
     std::vector<std::uint8_t> beta_, beta_scratch_;  // bit 0 left, bit 1 right in contact
-    Eigen::VectorXd w_, cumulative_;
+    Eigen::VectorXd w_, cumulative_;  // w_: weights, or their logarithms with log_weights
     Eigen::VectorXd z_;          // the frame, negatives as 0
     Eigen::VectorXd zero_term_;  // per sensor: S's term when H predicts 0 there
     double zero_sum_ = 0.0;
@@ -122,6 +164,8 @@ private:
     Estimate estimate_;
     double last_t_ = 0.0;
     bool started_ = false;
+    bool restarted_ = false;  // started once, then restarted after an empty floor
+    double empty_s_ = 0.0;    // how long the floor has carried less than start_force_n
 };
 
 }  // namespace niw::track
