@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "common.hpp"
+#include "csv.hpp"
 #include "niw/floor/contacts.hpp"
 #include "niw/floor/features.hpp"
 #include "niw/floor/filters.hpp"
@@ -117,89 +118,24 @@ Options parse(int argc, char** argv)
 // Reads the frames CSV line by line; a row is t and the sensors' values.
 class FrameReader {
 public:
-    FrameReader(std::FILE* f, std::string name, int sensors) : f_(f), name_(std::move(name)), sensors_(sensors)
+    FrameReader(std::FILE* f, std::string name, int sensors)
+        : csv_(f, std::move(name), static_cast<std::size_t>(sensors) + 1, "t,", true),
+          row_(static_cast<std::size_t>(sensors) + 1)
     {
-        values_.resize(static_cast<std::size_t>(sensors));
-        if (!next_line())
-            throw UsageError{name_ + ": empty (expected a header t,s0,...,s" + std::to_string(sensors - 1) + ")"};
-        // The header: t and one column per sensor, by count (names are not checked
-        // beyond the first, so a recording with its own column names still reads).
-        std::size_t cols = 1;
-        for (char c : line_) cols += c == ',';
-        if (line_.rfind("t,", 0) != 0 || cols != static_cast<std::size_t>(sensors + 1))
-            throw UsageError{where() + "expected the header t,s0,...,s" + std::to_string(sensors - 1) + " (" +
-                             std::to_string(sensors + 1) + " columns), found " + std::to_string(cols) + " columns"};
     }
 
     // The next row, or false at the end of the input. Throws UsageError naming the line.
     bool row(double& t, std::span<float> values)
     {
-        do {
-            if (!next_line()) return false;
-        } while (line_.empty());
-        const char* p = line_.data();
-        const char* end = p + line_.size();
-        int column = 0;
-        const auto field = [&](double& out) {
-            const char* comma = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(end - p)));
-            const char* stop = comma ? comma : end;
-            const char* a = p;
-            const char* b = stop;
-            while (a < b && (*a == ' ' || *a == '\t')) ++a;
-            while (b > a && (b[-1] == ' ' || b[-1] == '\t')) --b;
-            const auto r = std::from_chars(a, b, out);
-            if (r.ec != std::errc() || r.ptr != b || a == b)
-                throw UsageError{where() + "column " + std::to_string(column + 1) + ": '" + std::string(a, b) +
-                                 "' is not a number"};
-            if (!std::isfinite(out))
-                throw UsageError{where() + "column " + std::to_string(column + 1) + ": '" + std::string(a, b) +
-                                 "' is not finite"};
-            ++column;
-            p = comma ? comma + 1 : end;
-            return comma != nullptr;
-        };
-        bool more = field(t);
-        for (int i = 0; i < sensors_; ++i) {
-            if (!more) throw UsageError{where() + std::to_string(column) + " values, expected " +
-                                        std::to_string(sensors_ + 1) + " (t and one per sensor)"};
-            double v = 0.0;
-            more = field(v);
-            values[static_cast<std::size_t>(i)] = static_cast<float>(v);
-        }
-        if (more) {
-            std::size_t cols = static_cast<std::size_t>(column) + 1;
-            for (const char* q = p; q < end; ++q) cols += *q == ',';
-            throw UsageError{where() + std::to_string(cols) + " values, expected " + std::to_string(sensors_ + 1) +
-                             " (t and one per sensor)"};
-        }
+        if (!csv_.row(row_)) return false;
+        t = row_[0];
+        for (std::size_t i = 0; i < values.size(); ++i) values[i] = static_cast<float>(row_[i + 1]);
         return true;
     }
 
 private:
-    std::string where() const { return name_ + " line " + std::to_string(line_no_) + ": "; }
-
-    bool next_line()
-    {
-        line_.clear();
-        int c;
-        bool any = false;
-        while ((c = std::getc(f_)) != EOF) {
-            any = true;
-            if (c == '\n') break;
-            line_.push_back(static_cast<char>(c));
-        }
-        if (std::ferror(f_)) throw std::runtime_error(name_ + ": read failed: " + std::strerror(errno));
-        if (!line_.empty() && line_.back() == '\r') line_.pop_back();
-        if (any) ++line_no_;
-        return any;
-    }
-
-    std::FILE* f_;
-    std::string name_;
-    int sensors_;
-    std::string line_;
-    long line_no_ = 0;
-    std::vector<double> values_;
+    NumberCsv csv_;
+    std::vector<double> row_;
 };
 
 // Shortest text that reads back as the same double.
