@@ -28,6 +28,7 @@ void BM_SirUpdate(benchmark::State& state)
     }
     niw::track::SirConfig c = state.range(1) ? niw::track::SirConfig::improved() : niw::track::SirConfig{};
     c.particles = static_cast<int>(state.range(0));
+    c.footprint = state.range(1) == 2;
     niw::track::SirTracker tracker(g, c);
     double t = 0.0;
     std::size_t k = 0;
@@ -41,7 +42,8 @@ void BM_SirUpdate(benchmark::State& state)
     state.counters["particle_updates_per_s"] =
         benchmark::Counter(static_cast<double>(state.iterations()) * c.particles, benchmark::Counter::kIsRate);
 }
-// Second argument: 0 the faithful filter, 1 SirConfig::improved().
-BENCHMARK(BM_SirUpdate)->ArgNames({"particles", "improved"})->ArgsProduct({{200, 1000, 10000}, {0, 1}});
+// Second argument: 0 the faithful filter, 1 SirConfig::improved(), 2 that with the
+// extended footprint.
+BENCHMARK(BM_SirUpdate)->ArgNames({"particles", "improved"})->ArgsProduct({{200, 1000, 10000}, {0, 1, 2}});
 
 }  // namespace

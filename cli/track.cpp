@@ -54,7 +54,8 @@ noise 0.3048 cm and 0.003048 rad, gamma 0.9, alpha 0.55, delta 0.55.
                       the tile's static equilibrium
   --improved          every improvement on the seed (issue 4; niw/track/sir.hpp): the
                       switches below with --power 50 --reading-floor 2 --mean
-                      --restart 0.5; options after it change its settings
+                      --restart 0.5 --exit-step; options after it
+                      change its settings
   --gait              gait-aware swing: a foot in the air moves towards its landing, one
                       step (0.65 m) ahead of the foot on the floor along the heading
   --swing-time S      time constant of that approach (default 0.12 s)
@@ -68,6 +69,14 @@ noise 0.3048 cm and 0.003048 rad, gamma 0.9, alpha 0.55, delta 0.55.
   --mean              the estimate is the cloud's weighted mean, not the MAP particle
   --restart S         after S seconds of an empty floor start afresh on the next step,
                       heading to the floor's centre (default 0: never)
+  --footprint         extended footprint: H spreads each foot's load over a 0.26 x 0.10 m
+                      sole along its heading instead of one point (not in --improved)
+  --point-feet        the seed's point feet (turns --footprint off again)
+  --sole-samples K    samples along the sole, times 2 across (default 4; 1 to 8)
+  --exit-step         with --gait: off the floor the swing foot closes to beside the
+                      other (the walker stops), instead of drifting; --no-exit-step: off
+  --contact-stay P    probability that the contact state stays in a step, in place of
+                      --delta (default 0: --delta's)
   --compare           with --truth: run the faithful and the improved filter (each with
                       its defaults and the other options given) and print their Table
                       3.1 side by side; the CSV is the one selected
@@ -97,12 +106,15 @@ void set_improvements(track::SirConfig& c, bool on)
     c.reading_floor_n = s.reading_floor_n;
     c.mean_estimate = s.mean_estimate;
     c.restart_after_s = s.restart_after_s;
+    c.footprint = s.footprint;
+    c.contact_stay = s.contact_stay;
+    c.exit_step = s.exit_step;
 }
 
 bool any_improvement(const track::SirConfig& c)
 {
     return c.gait_swing || c.log_weights || c.systematic_resampling || c.kinematic_limits || c.likelihood_power != 1.0 ||
-           c.reading_floor_n != 0.0 || c.mean_estimate || c.restart_after_s != 0.0;
+           c.reading_floor_n != 0.0 || c.mean_estimate || c.restart_after_s != 0.0 || c.footprint || c.contact_stay != 0.0 || c.exit_step;
 }
 
 Options parse(int argc, char** argv)
@@ -143,6 +155,20 @@ Options parse(int argc, char** argv)
             o.sir.swing_sigma_m = parse_number("--swing-sigma", v);
         } else if (take_option(argc, argv, i, "--restart", v)) {
             o.sir.restart_after_s = parse_number("--restart", v);
+        } else if (take_option(argc, argv, i, "--contact-stay", v)) {
+            o.sir.contact_stay = parse_number("--contact-stay", v);
+        } else if (a == "--footprint") {
+            o.sir.footprint = true;
+        } else if (a == "--exit-step") {
+            o.sir.exit_step = true;
+        } else if (a == "--no-exit-step") {
+            o.sir.exit_step = false;
+        } else if (a == "--point-feet") {
+            o.sir.footprint = false;
+        } else if (take_option(argc, argv, i, "--sole-samples", v)) {
+            const long n = parse_integer("--sole-samples", v);
+            if (n < 1 || n > track::SirConfig::kMaxSoleSamples) throw UsageError{"--sole-samples: '" + v + "' is not 1 to 8"};
+            o.sir.sole_samples = static_cast<int>(n);
         } else if (a == "--mean") {
             o.sir.mean_estimate = true;
         } else if (a == "--improved") {

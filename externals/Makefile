@@ -2,7 +2,7 @@
 # top-level Makefile (NIW_CORE_LIB); run `make externals` there.
 lib.name = niw
 class.sources = $(sort $(filter-out niw_pd.cpp, $(wildcard *.cpp)))
-cflags = -std=c++20 -I../dsp/include
+cflags = -std=c++20 -I../dsp/include -I/usr/include/eigen3
 ldlibs = $(NIW_CORE_LIB) -lpthread
 datafiles = $(wildcard ../help/*-help.pd) niw-meta.pd ../README.md ../LICENSE
 PDLIBBUILDER_DIR = /usr/share/pd-lib-builder

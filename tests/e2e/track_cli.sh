@@ -44,8 +44,11 @@ assert rows['Average (all)'][0] < 1.6, rows['Average (all)']
 assert rows['Average (all)'][1] <= rows['Average (all)'][0] + 1e-9
 PY
 # The improvements (issue 4): --improved runs, --compare prints both tables side by side.
-# Measured (sim seed 1): all-frames average RMS faithful 1.29 m, improved 0.46 m (sim
-# seeds 2, 3: 1.29 / 0.44 and 1.38 / 0.47 m); with contact 0.81 / 0.27 m. The guards
+# Measured (sim seed 1): all-frames average RMS faithful 1.29 m, improved 0.40 m (sim
+# seeds 2, 3: 1.29 / 0.35 and 1.38 / 0.36 m); with contact 0.81 / 0.29 m (0.46 and
+# 0.27 m before the exit step; sim seeds 1-6 x tracker seeds 1-4: all frames 0.46 ->
+# 0.37 m, with contact 0.25 m either way). The extended footprint (--footprint) is not in
+# --improved: it measured no better. The guards
 # below (improved under 0.7 m and under half the faithful figure) are regression guards,
 # not the issue's targets (0.10 m all frames), which are not met yet.
 "$niw" track "$work/frames.csv" --truth "$work/truth.csv" --improved -o "$work/feet_i.csv" 2>"$work/table_i.txt"

@@ -228,6 +228,10 @@ TEST(TrackSirImproved, SwitchesOffByDefaultAllOnInImproved)
     EXPECT_EQ(f.reading_floor_n, 0.0);
     EXPECT_EQ(f.restart_after_s, 0.0);
     EXPECT_FALSE(f.mean_estimate);
+    EXPECT_FALSE(f.footprint || f.exit_step);
+    EXPECT_EQ(f.contact_stay, 0.0);
+    EXPECT_TRUE(i.exit_step);
+    EXPECT_FALSE(i.footprint);  // measured no better (niw/track/sir.hpp)
     EXPECT_EQ(i.particles, f.particles);
     EXPECT_DOUBLE_EQ(i.delta, f.delta);
     EXPECT_EQ(niw::track::validate(i), nullptr);
@@ -238,6 +242,14 @@ TEST(TrackSirImproved, SwitchesOffByDefaultAllOnInImproved)
     bad.min_width_m = bad.max_width_m;
     EXPECT_NE(niw::track::validate(bad), nullptr);
     bad = i;
+    bad.sole_samples = 0;
+    EXPECT_NE(niw::track::validate(bad), nullptr);
+    bad.sole_samples = SirConfig::kMaxSoleSamples + 1;
+    EXPECT_NE(niw::track::validate(bad), nullptr);
+    bad = i;
+    bad.contact_stay = 1.5;
+    EXPECT_NE(niw::track::validate(bad), nullptr);
+    bad = i;
     bad.swing_time_s = 0.0;
     EXPECT_THROW(SirTracker(kFloor, bad), std::invalid_argument);
 }
@@ -246,8 +258,12 @@ TEST(TrackSirImproved, EachSwitchAloneAndAllTogetherRunSeededAndFinite)
 {
     const FloorSimParams p = sim_params(FloorScript::cross, 3.0);
     const SirConfig all = SirConfig::improved();
-    for (int k = 0; k < 9; ++k) {
+    for (int k = 0; k < 13; ++k) {
         SirConfig c = k == 8 ? all : SirConfig{};
+        if (k == 9) c.footprint = true;
+        if (k == 10) c = all, c.footprint = true, c.sole_samples = SirConfig::kMaxSoleSamples;
+        if (k == 11) c.gait_swing = c.exit_step = true;
+        if (k == 12) c.contact_stay = 0.8;
         if (k == 0) c.gait_swing = true;
         if (k == 1) c.log_weights = true;
         if (k == 2) c.systematic_resampling = true;
@@ -265,6 +281,49 @@ TEST(TrackSirImproved, EachSwitchAloneAndAllTogetherRunSeededAndFinite)
                 EXPECT_EQ(a.est[n].feet[f].contact, b.est[n].feet[f].contact) << k;
             }
     }
+}
+
+TEST(TrackSirImproved, FootprintHoldsAStandingWalker)
+{
+    // The extended footprint (off in improved()) on its own and with the improvements:
+    // standing feet stay put, with the bounds of the point-foot StandingWalkerDoesNotDrift
+    // tests (0.15 m faithful, 0.10 m improved; drift under 0.05 m; labels kept).
+    for (int k = 0; k < 2; ++k) {
+        SirConfig c = k ? SirConfig::improved() : SirConfig{};
+        c.footprint = true;
+        const TrackRun r = run(sim_params(FloorScript::stand, 10.0), c);
+        const std::size_t a = 40, b = r.est.size() - 1;
+        for (int f = 0; f < 2; ++f) {
+            const double e = foot_error(r.est[b], r.truth[b], f);
+            std::printf("standing, footprint%s: foot %d error %.3f m\n", k ? " + improved" : "", f, e);
+            EXPECT_LT(e, k ? 0.10 : 0.15) << k << " foot " << f;
+            const double moved = std::hypot(r.est[b].feet[f].x_m - r.est[a].feet[f].x_m, r.est[b].feet[f].y_m - r.est[a].feet[f].y_m);
+            EXPECT_LT(moved, 0.05) << k << " foot " << f << " drifted";
+        }
+        EXPECT_GT(r.est[b].feet[0].y_m, r.est[b].feet[1].y_m) << k;
+    }
+}
+
+TEST(TrackSirImproved, ExitStepStopsOffTheFloor)
+{
+    // cross leaves the floor at ~2.5 s and stands off it until ~4.8 s: with the exit step
+    // the feet end up beside each other past the edge, reported without contact, and the
+    // error there beats the improvements without it (measured 0.351 vs 0.534 m).
+    const FloorSimParams p = sim_params(FloorScript::cross, 4.5);
+    SirConfig without = SirConfig::improved();
+    without.exit_step = false;
+    const TrackRun a = run(p, SirConfig::improved()), b = run(p, without);
+    const auto rms = [](const TrackRun& r) {
+        double se = 0.0;
+        int n = 0;
+        for (std::size_t k = 60; k < r.est.size(); ++k)
+            for (int f = 0; f < 2; ++f) se += std::pow(foot_error(r.est[k], r.truth[k], f), 2), ++n;
+        return std::sqrt(se / std::max(1, n));
+    };
+    ASSERT_GT(a.est.size(), 80u);
+    for (int f = 0; f < 2; ++f) EXPECT_FALSE(a.est.back().feet[f].contact) << f;
+    std::printf("off the floor: exit step %.3f m, without %.3f m\n", rms(a), rms(b));
+    EXPECT_LT(rms(a), rms(b));
 }
 
 TEST(TrackSirImproved, LogWeightsAloneHoldAStandingWalker)
@@ -305,8 +364,8 @@ TEST(TrackSirImproved, RestartsWhenTheWalkerComesBack)
 TEST(TrackSirImproved, BeatsTheFaithfulFilterOnAWalk)
 {
     // The unit-test walk of DISABLED_WalkConverges (cross, 4 s, contact frames from 1 s).
-    // Measured: improved 0.139 m (sim seeds 2..5: 0.145, 0.192, 0.177, 0.207), faithful
-    // 0.968 m. Regression guards, not the target (0.10 m, still disabled below).
+    // Measured: improved 0.143 m (0.139 before the exit step; sim seeds 2..5 then: 0.145,
+    // 0.192, 0.177, 0.207), faithful 0.968 m. Regression guards, not the target (0.10 m, still disabled below).
     const auto contact_rms = [](const TrackRun& r) {
         double se = 0.0;
         int n = 0;
@@ -324,21 +383,24 @@ TEST(TrackSirImproved, BeatsTheFaithfulFilterOnAWalk)
 
 TEST(TrackSirImproved, NoAllocationPerFrame)
 {
-    FloorSimulator sim(kFloor, sim_params(FloorScript::cross, 2.0));
-    SirConfig c = SirConfig::improved();
-    c.particles = 500;
-    SirTracker tracker(kFloor, c);
-    std::vector<float> frame(static_cast<std::size_t>(kFloor.sensors()));
-    sim.frame(0, frame);
-    tracker.update(0.0, frame);
-    std::vector<std::vector<float>> frames;
-    for (long n = 1; n < sim.frame_count(); ++n) {
-        sim.frame(n, frame);
-        frames.push_back(frame);
+    for (int footprint = 0; footprint < 2; ++footprint) {
+        FloorSimulator sim(kFloor, sim_params(FloorScript::cross, 2.0));
+        SirConfig c = SirConfig::improved();
+        c.particles = 500;
+        c.footprint = footprint != 0;
+        SirTracker tracker(kFloor, c);
+        std::vector<float> frame(static_cast<std::size_t>(kFloor.sensors()));
+        sim.frame(0, frame);
+        tracker.update(0.0, frame);
+        std::vector<std::vector<float>> frames;
+        for (long n = 1; n < sim.frame_count(); ++n) {
+            sim.frame(n, frame);
+            frames.push_back(frame);
+        }
+        niw::test::AllocationCounter count;
+        for (std::size_t n = 0; n < frames.size(); ++n) tracker.update(sim.time_s(static_cast<long>(n) + 1), frames[n]);
+        EXPECT_EQ(count.allocations(), 0u) << "footprint " << footprint;
     }
-    niw::test::AllocationCounter count;
-    for (std::size_t n = 0; n < frames.size(); ++n) tracker.update(sim.time_s(static_cast<long>(n) + 1), frames[n]);
-    EXPECT_EQ(count.allocations(), 0u);
 }
 
 TEST(TrackSirImproved, DISABLED_WalkConverges)

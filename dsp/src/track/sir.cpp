@@ -59,6 +59,9 @@ const char* validate(const SirConfig& c)
     if (!positive_finite(c.max_reach_m) || !positive_finite(c.limit_sigma_m)) return "kinematic limits: bad reach or sigma";
     if (!std::isfinite(c.min_width_m) || !std::isfinite(c.max_width_m) || !(c.min_width_m < c.max_width_m))
         return "kinematic limits: stance width range empty";
+    if (!positive_finite(c.sole_length_m) || !nonnegative_finite(c.sole_width_m)) return "sole: bad length or width";
+    if (c.sole_samples < 1 || c.sole_samples > SirConfig::kMaxSoleSamples) return "sole samples: not 1 to 8";
+    if (!(c.contact_stay >= 0.0 && c.contact_stay <= 1.0)) return "contact stay: not in [0, 1]";
     return nullptr;
 }
 
@@ -73,6 +76,7 @@ SirConfig SirConfig::improved()
     c.reading_floor_n = 2.0;
     c.mean_estimate = true;
     c.restart_after_s = 0.5;
+    c.exit_step = true;
     return c;
 }
 
@@ -175,11 +179,44 @@ double SirTracker::prior(int p) const { return std::exp(log_prior(p)); }
 
 double SirTracker::similarity(int p, double body_n) const
 {
-    // H: one centroid per touched tile (two feet on one tile share it, at their mean).
-    int tiles[2];
-    floor::Point at[2];
+    constexpr int kMaxTiles = 4 * SirConfig::kMaxSoleSamples;
+    int tiles[kMaxTiles];
+    floor::Point at[kMaxTiles];
+    double load[kMaxTiles];  // the share of body_n on each tile
     int count = 0;
     const std::uint8_t beta = beta_[static_cast<std::size_t>(p)];
+    if (config_.footprint) {
+        // The sole of each foot in contact, sampled; per touched tile its load and centroid.
+        const int ns = config_.sole_samples;
+        double sx[kMaxTiles], sy[kMaxTiles];  // per tile: load-weighted coordinates
+        int on_floor = 0;
+        for (int foot = 0; foot < 2; ++foot) {
+            if (!(beta & (1u << foot))) continue;
+            const int o = foot * kFootRows;
+            const double cx = x_(o + 0, p), cy = x_(o + 1, p), c = std::cos(x_(o + 2, p)), sn = std::sin(x_(o + 2, p));
+            for (int i = 0; i < ns; ++i) {
+                const double along = ((i + 0.5) / ns - 0.5) * config_.sole_length_m;
+                for (int j = 0; j < 2; ++j) {
+                    const double across = (j ? 0.25 : -0.25) * config_.sole_width_m;
+                    const floor::Point q{cx + along * c - across * sn, cy + along * sn + across * c};
+                    const int tile = g_.tile_at(q);
+                    if (tile < 0) continue;
+                    ++on_floor;
+                    int k = 0;
+                    while (k < count && tiles[k] != tile) ++k;
+                    if (k == count) tiles[count] = tile, load[count] = 0.0, sx[count] = sy[count] = 0.0, ++count;
+                    load[k] += 1.0;
+                    sx[k] += q.x_m;
+                    sy[k] += q.y_m;
+                }
+            }
+        }
+        for (int k = 0; k < count; ++k) {
+            at[k] = {sx[k] / load[k], sy[k] / load[k]};
+            load[k] *= body_n / on_floor;
+        }
+    } else {
+    // H: one centroid per touched tile (two feet on one tile share it, at their mean).
     for (int foot = 0; foot < 2; ++foot) {
         if (!(beta & (1u << foot))) continue;
         const floor::Point u{x_(foot * kFootRows + 0, p), x_(foot * kFootRows + 1, p)};
@@ -193,10 +230,12 @@ double SirTracker::similarity(int p, double body_n) const
         at[count] = u;
         ++count;
     }
+    for (int k = 0; k < count; ++k) load[k] = body_n / count;
+    }
     double sum = zero_sum_;
     if (count > 0) {
-        const double share = body_n / count;
         for (int k = 0; k < count; ++k) {
+            const double share = load[k];
             const int r = tiles[k] / g_.cols, c = tiles[k] % g_.cols;
             std::array<double, 4> f{};
             if (config_.corners == CornerModel::equilibrium) {
@@ -230,12 +269,13 @@ void SirTracker::propagate(double dt)
     const double s = std::sqrt(1.0 - config_.gamma * config_.gamma);
     const double along_gain = config_.gamma + s, across_gain = config_.gamma - s;
     const double a = config_.alpha;
+    const double stay = config_.contact_stay > 0.0 ? config_.contact_stay : config_.delta;
     for (int p = 0; p < config_.particles; ++p) {
         const double heading = config_.gait_swing ? walker_heading(x_, p) : 0.0;
         // Figure 3.5: no change with probability delta, else one foot's contact flips.
         std::uint8_t& beta = beta_[static_cast<std::size_t>(p)];
         const double u = uniform_(rng_);
-        if (u >= config_.delta) beta ^= u < config_.delta + (1.0 - config_.delta) / 2.0 ? 1u : 2u;
+        if (u >= stay) beta ^= u < stay + (1.0 - stay) / 2.0 ? 1u : 2u;
         for (int foot = 0; foot < 2; ++foot) {
             const int o = foot * kFootRows;
             auto pose = x_.block<3, 1>(o, p);
@@ -244,13 +284,16 @@ void SirTracker::propagate(double dt)
             if (beta & (1u << foot)) {  // 3.7-3.8 with beta_i = 0: the foot stays, at rest
                 vel_prev = vel;
                 vel.setZero();
-            } else if (config_.gait_swing && (beta & (2u >> foot)) &&
-                       g_.tile_at({x_((1 - foot) * kFootRows, p), x_((1 - foot) * kFootRows + 1, p)}) >= 0) {
-                // Swing towards the landing one step ahead of the foot on the floor.
+            } else if (const bool other_on = config_.gait_swing && (beta & (2u >> foot)) &&
+                                             g_.tile_at({x_((1 - foot) * kFootRows, p), x_((1 - foot) * kFootRows + 1, p)}) >= 0;
+                       other_on || (config_.gait_swing && config_.exit_step && empty_floor_ && (beta & (2u >> foot)))) {
+                // Swing towards the landing one step ahead of the foot on the floor (off the
+                // floor, with exit_step: beside it, the walker stopping).
                 const int other = (1 - foot) * kFootRows;
                 const double side = foot == 0 ? 1.0 : -1.0, ch = std::cos(heading), sh = std::sin(heading);
-                const double tx = x_(other + 0, p) + config_.step_length_m * ch - side * config_.step_width_m * sh;
-                const double ty = x_(other + 1, p) + config_.step_length_m * sh + side * config_.step_width_m * ch;
+                const double ahead = other_on ? config_.step_length_m : 0.0;
+                const double tx = x_(other + 0, p) + ahead * ch - side * config_.step_width_m * sh;
+                const double ty = x_(other + 1, p) + ahead * sh + side * config_.step_width_m * ch;
                 const Eigen::Vector3d wanted((tx - pose(0)) / config_.swing_time_s, (ty - pose(1)) / config_.swing_time_s,
                                              wrap_angle(heading - pose(2)) / config_.swing_time_s);
                 vel_prev = vel;
@@ -353,6 +396,7 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
         w_.setConstant(config_.log_weights ? 0.0 : 1.0);
         started_ = true;
     } else {
+        empty_floor_ = total < config_.start_force_n;
         propagate(dt);
     }
     last_t_ = t_s;
@@ -394,7 +438,8 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
                 acc[foot][1] += v * x_(o + 1, p);
                 acc[foot][2] += v * std::cos(x_(o + 2, p));
                 acc[foot][3] += v * std::sin(x_(o + 2, p));
-                acc[foot][4] += ((beta_[static_cast<std::size_t>(p)] >> foot) & 1u) ? v : 0.0;
+                const bool down = (beta_[static_cast<std::size_t>(p)] >> foot) & 1u;
+                acc[foot][4] += down && (!config_.exit_step || g_.tile_at({x_(o + 0, p), x_(o + 1, p)}) >= 0) ? v : 0.0;
             }
         }
         for (int foot = 0; foot < 2; ++foot) {

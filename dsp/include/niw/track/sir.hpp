@@ -92,6 +92,30 @@ struct SirConfig {
     //    floor the walker has left; the next loaded frame starts the filter afresh at its
     //    centre of pressure, heading towards the floor's centre.
     double restart_after_s = 0.0;
+    // 6. Extended footprint: H puts a foot's load not on one point but spreads it over its
+    //    sole, sole_length_m x sole_width_m centred on the foot's midpoint and along its
+    //    heading, sampled at sole_samples points along it times 2 across; each touched
+    //    tile gets the load and centroid of the samples on it. The body weight is shared
+    //    among the samples on the floor (samples off the floor carry nothing). Off in
+    //    improved() too: measured on cross walks at 20 Hz (sim seeds 1-6 x tracker seeds
+    //    1-4) it did not help: with contact 0.25 -> 0.28 m, all frames 0.46 -> 0.47 m
+    //    (the simulated load rolls heel to toe; a uniform sole does not model that).
+    bool footprint = false;
+    double sole_length_m = 0.26;
+    double sole_width_m = 0.10;
+    int sole_samples = 4;  // along the sole, 1 to kMaxSoleSamples
+    static constexpr int kMaxSoleSamples = 8;
+    // 8. Exit step (with gait_swing): on a frame with less than start_force_n on the
+    //    floor, a foot in the air while the other is in contact off the floor swings to
+    //    beside that foot (a closing step: the walker who has walked off the floor stops)
+    //    instead of drifting as in the seed. With mean_estimate, a foot off the floor is
+    //    then reported without contact (it touches no sensor). Cross walks at 20 Hz (sim
+    //    seeds 1-6 x tracker seeds 1-4): all frames 0.46 -> 0.37 m, with contact 0.25 m
+    //    either way, contact state right 71% -> 90%.
+    bool exit_step = false;
+    // 7. Contact persistence: 0 keeps Table 3.2's delta; otherwise the probability that
+    //    beta does not change in a step, in place of delta.
+    double contact_stay = 0.0;
 
     static SirConfig improved();  // Table 3.2 with every improvement on
 };
@@ -166,6 +190,7 @@ private:
     bool started_ = false;
     bool restarted_ = false;  // started once, then restarted after an empty floor
     double empty_s_ = 0.0;    // how long the floor has carried less than start_force_n
+    bool empty_floor_ = false; // this frame carries less than start_force_n (exit_step)
 };
 
 }  // namespace niw::track
