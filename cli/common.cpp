@@ -1,5 +1,6 @@
 #include "common.hpp"
 
+#include <cmath>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
@@ -53,6 +54,13 @@ bool take_option(int argc, char** argv, int& i, std::string_view option, std::st
     if (i + 1 >= argc) throw UsageError{std::string(option) + " needs a value"};
     value = argv[++i];
     return true;
+}
+
+double parse_finite(std::string_view option, const std::string& text)
+{
+    const double x = parse_number(option, text);
+    if (!std::isfinite(x)) throw UsageError{std::string(option) + " must be a finite number, not '" + text + "'"};
+    return x;
 }
 
 void take_input(std::string_view verb, const std::string& arg, std::string& in, bool& have_in)

@@ -21,6 +21,8 @@ void close_file(std::FILE* f);
 // Parses a number or throws UsageError("OPTION: 'TEXT' is not a number").
 double parse_number(std::string_view option, std::string_view text);
 long parse_integer(std::string_view option, std::string_view text);
+// The same, refusing NaN and infinities ("OPTION must be a finite number, not 'TEXT'").
+double parse_finite(std::string_view option, const std::string& text);
 
 // True when argv[i] is OPTION; then `value` takes argv[++i] (throws if missing).
 bool take_option(int argc, char** argv, int& i, std::string_view option, std::string& value);

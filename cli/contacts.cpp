@@ -67,13 +67,6 @@ struct Options {
     std::string in, out;
 };
 
-double parse_finite(std::string_view opt, const std::string& v)
-{
-    const double x = parse_number(opt, v);
-    if (!std::isfinite(x)) throw UsageError{std::string(opt) + ": '" + v + "' is not a finite number"};
-    return x;
-}
-
 Options parse(int argc, char** argv)
 {
     Options o;

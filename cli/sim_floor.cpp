@@ -136,13 +136,6 @@ struct Options {
     bool udp = false, per_tile = false;
 };
 
-double parse_finite(std::string_view opt, const std::string& v)
-{
-    const double x = parse_number(opt, v);
-    if (!std::isfinite(x)) throw UsageError{std::string(opt) + " must be a finite number, not '" + v + "'"};
-    return x;
-}
-
 sim::Pose parse_at(const std::string& v)
 {
     double p[3] = {0, 0, 0};
