@@ -41,7 +41,9 @@ noise 0.3048 cm and 0.003048 rad, gamma 0.9, alpha 0.55, delta 0.55.
                       floor --truth` writes): print the RMS position errors of seed Table
                       3.1 (per foot, frames with and without true contact, all frames;
                       windowed: the best match within +-0.5 s, 10 samples at 20 Hz),
-                      left/right labelling accuracy and contact-state accuracy to stderr
+                      left/right labelling accuracy and contact-state accuracy to stderr;
+                      scored are the frames with the walker on the floor (a true foot in
+                      contact); frames with nobody on it are counted apart
   --particles N       number of particles (default 200)
   --seed S            random seed (default 1); the same seed gives the same output
   --heading RAD       heading of the starting pose (default 0: walking towards +x)
@@ -80,6 +82,9 @@ noise 0.3048 cm and 0.003048 rad, gamma 0.9, alpha 0.55, delta 0.55.
   --compare           with --truth: run the faithful and the improved filter (each with
                       its defaults and the other options given) and print their Table
                       3.1 side by side; the CSV is the one selected
+  --plot FILE.png     with --truth: draw each foot's x and y over time, estimated (both
+                      filters with --compare) against true, contact shaded, as seed Figure
+                      3.7 (needs gnuplot)
   --help              this text
 
 Bad input (a row without 145 values, a value that is not a number) gives a one-line
@@ -91,6 +96,7 @@ struct Options {
     track::SirConfig sir;
     track::InitialPose init;
     std::string in, out, truth;
+    std::string plot;  // --plot: Figure 3.7 into this PNG
     bool compare = false;
 };
 
@@ -181,6 +187,8 @@ Options parse(int argc, char** argv)
             o.sir.systematic_resampling = true;
         } else if (a == "--limits") {
             o.sir.kinematic_limits = true;
+        } else if (take_option(argc, argv, i, "--plot", v)) {
+            o.plot = v;
         } else if (a == "--compare") {
             o.compare = true;
         } else if (take_option(argc, argv, i, "--truth", v)) {
@@ -193,6 +201,7 @@ Options parse(int argc, char** argv)
     }
     if (!have_in) throw UsageError{"no input: give a frames CSV, or - for stdin"};
     if (o.compare && o.truth.empty()) throw UsageError{"--compare: needs --truth"};
+    if (!o.plot.empty() && o.truth.empty()) throw UsageError{"--plot: needs --truth"};
     if (const char* why = track::validate(o.sir)) throw UsageError{why};
     return o;
 }
@@ -216,12 +225,19 @@ struct Closer {
 };
 
 // Seed Table 3.1 and the labelling and contact scores of `est` against `truth` (row by
-// row; the shorter decides).
+// row; the shorter decides). Only frames with the walker on the floor are scored: at
+// least one true foot in contact (walking always has one; the seed's recordings were of
+// pedestrians crossing the apparatus). Frames with nobody on the floor (the cross walk
+// turns round beyond the floor's edge) leave nothing to observe; they are counted apart
+// with their error, for information.
 struct Scores {
     // [foot 0 left, 1 right][0 no contact, 1 contact, 2 all]: RMS error and windowed RMS.
     double rms[2][3] = {}, windowed[2][3] = {};
     long count[2][3] = {};
     long labels_ok = 0, contact_ok = 0, frames = 0;
+    long swaps = 0;             // scored frames where the labels turn from right to wrong
+    long off_floor = 0;         // frames not scored: no true foot in contact
+    double off_floor_rms = NAN; // both feet, those frames
     int shift = 0;
 };
 
@@ -229,17 +245,26 @@ Scores score(const std::vector<FeetRow>& est, const std::vector<FeetRow>& truth,
 {
     Scores r;
     const std::size_t n = std::min(est.size(), truth.size());
-    r.frames = static_cast<long>(n);
     r.shift = static_cast<int>(std::lround(0.5 * rate_hz));  // 10 samples at 20 Hz
-    double se[2][3] = {}, sw[2][3] = {};
+    double se[2][3] = {}, sw[2][3] = {}, off = 0.0;
     const auto dist2 = [](const FeetRow& a, int fa, const FeetRow& b, int fb) {
         const double dx = a.x[fa] - b.x[fb], dy = a.y[fa] - b.y[fb];
         return dx * dx + dy * dy;
     };
+    bool was_right = true;
     for (std::size_t t = 0; t < n; ++t) {
         const FeetRow& e = est[t];
         const FeetRow& g = truth[t];
-        if (dist2(e, 0, g, 0) + dist2(e, 1, g, 1) <= dist2(e, 0, g, 1) + dist2(e, 1, g, 0)) ++r.labels_ok;
+        if (!g.contact[0] && !g.contact[1]) {
+            ++r.off_floor;
+            off += dist2(e, 0, g, 0) + dist2(e, 1, g, 1);
+            continue;
+        }
+        ++r.frames;
+        const bool right = dist2(e, 0, g, 0) + dist2(e, 1, g, 1) <= dist2(e, 0, g, 1) + dist2(e, 1, g, 0);
+        r.labels_ok += right;
+        r.swaps += was_right && !right;
+        was_right = right;
         for (int f = 0; f < 2; ++f) {
             r.contact_ok += e.contact[f] == g.contact[f];
             const double d2 = dist2(e, f, g, f);
@@ -254,6 +279,7 @@ Scores score(const std::vector<FeetRow>& est, const std::vector<FeetRow>& truth,
             }
         }
     }
+    if (r.off_floor > 0) r.off_floor_rms = std::sqrt(off / (2.0 * static_cast<double>(r.off_floor)));
     for (int f = 0; f < 2; ++f)
         for (int k = 0; k < 3; ++k) {
             const long c = r.count[f][k];
@@ -299,13 +325,79 @@ void print_scores(const Scores* s, const char* const* names, int filters)
     const double n = static_cast<double>(s[0].frames);
     std::fprintf(stderr, "left/right labels right in");
     for (int m = 0; m < filters; ++m)
-        std::fprintf(stderr, "%s %.1f%% of frames (%ld of %ld)%s", m ? " |" : "", 100.0 * s[m].labels_ok / n,
-                     s[m].labels_ok, s[m].frames, filters > 1 ? (m ? " improved" : " faithful") : "");
+        std::fprintf(stderr, "%s %.1f%% of frames (%ld of %ld), swapped %ld times%s", m ? " |" : "",
+                     100.0 * s[m].labels_ok / n, s[m].labels_ok, s[m].frames, s[m].swaps,
+                     filters > 1 ? (m ? " improved" : " faithful") : "");
     std::fprintf(stderr, "\ncontact state right in");
     for (int m = 0; m < filters; ++m)
         std::fprintf(stderr, "%s %.1f%% of foot-frames (%ld of %ld)%s", m ? " |" : "", 100.0 * s[m].contact_ok / (2.0 * n),
                      s[m].contact_ok, 2 * s[m].frames, filters > 1 ? (m ? " improved" : " faithful") : "");
-    std::fprintf(stderr, "\n(windowed: best match within +-%d samples)\n", s[0].shift);
+    std::fprintf(stderr, "\n(windowed: best match within +-%d samples; scored: the %ld frames with a foot on the floor",
+                 s[0].shift, s[0].frames);
+    if (s[0].off_floor > 0) {
+        std::fprintf(stderr, "; not scored: %ld frames with the walker off the floor, error there", s[0].off_floor);
+        for (int m = 0; m < filters; ++m) std::fprintf(stderr, "%s %.2f m", m ? " |" : "", s[m].off_floor_rms);
+    }
+    std::fprintf(stderr, ")\n");
+}
+
+// Seed Figure 3.7: each foot's x and y over time, estimated against true, the true contact
+// domains shaded; drawn by gnuplot (pngcairo) into `path`. One or two estimates.
+void plot(const std::string& path, const std::vector<FeetRow>& truth, const std::vector<FeetRow>* const* est,
+          const char* const* names, int filters, const Scores* s)
+{
+    std::string g = "set terminal pngcairo size 1400,800 font 'sans,10'\nset output '" + path + "'\n$d << EOD\n";
+    double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
+    const std::size_t n = truth.size();
+    for (std::size_t t = 0; t < n; ++t) {
+        put(g, truth[t].t, 4);
+        for (int f = 0; f < 2; ++f) {
+            for (double v : {truth[t].x[f], truth[t].y[f], truth[t].contact[f] ? 1.0 : 0.0}) g += ' ', put(g, v, 4);
+            lo[0] = std::min(lo[0], truth[t].x[f]), hi[0] = std::max(hi[0], truth[t].x[f]);
+            lo[1] = std::min(lo[1], truth[t].y[f]), hi[1] = std::max(hi[1], truth[t].y[f]);
+        }
+        for (int m = 0; m < filters; ++m)
+            for (int f = 0; f < 2; ++f)
+                for (double v : {(*est[m])[t].x[f], (*est[m])[t].y[f]}) g += ' ', put(g, v, 4);
+        g += '\n';
+    }
+    g += "EOD\n";
+    const double dt = n > 1 ? (truth.back().t - truth.front().t) / static_cast<double>(n - 1) : 0.05;
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "set multiplot layout 2,2 title 'niw track: estimated against true feet, as seed Figure 3.7 (shaded: "
+                  "the true foot in contact; in the key: average RMS error over the frames with a foot on the floor)'\n"
+                  "set xrange [%.3f:%.3f]\n",
+                  n ? truth.front().t : 0.0, n ? truth.back().t : 1.0);
+    g += buf;
+    g += "set style fill transparent solid 0.18 noborder\nset key top left box opaque\nset grid\nset xlabel 'time (s)'\n";
+    static const char* const colour[2] = {"#d62728", "#1f77b4"};
+    for (int f = 0; f < 2; ++f)
+        for (int axis = 0; axis < 2; ++axis) {
+            const double a = lo[axis] - 0.3, b = hi[axis] + 0.3;
+            std::snprintf(buf, sizeof buf, "set title '%s foot, %s'\nset ylabel '%s (m)'\nset yrange [%.3f:%.3f]\n",
+                          f == 0 ? "left" : "right", axis == 0 ? "x" : "y", axis == 0 ? "x" : "y", a, b);
+            g += buf;
+            const int tc = 2 + 3 * f + axis, cc = 4 + 3 * f;  // columns of truth and contact
+            std::snprintf(buf, sizeof buf,
+                          "plot $d using 1:(%.3f):($1-%.5f):($1+%.5f):(%.3f):($%d>0?%.3f:%.3f) with boxxyerror lc rgb "
+                          "'grey' notitle, $d using 1:%d with lines lw 2 lc rgb 'black' title 'true'",
+                          a, dt / 2, dt / 2, a, cc, b, a, tc);
+            g += buf;
+            for (int m = 0; m < filters; ++m) {
+                const int ec = 8 + 4 * m + 2 * f + axis;
+                std::snprintf(buf, sizeof buf, ", $d using 1:%d with lines lw 1.5 lc rgb '%s' title '%s: %.2f m'", ec,
+                              colour[m], names[m], (s[m].rms[0][2] + s[m].rms[1][2]) / 2.0);
+                g += buf;
+            }
+            g += '\n';
+        }
+    g += "unset multiplot\n";
+    std::FILE* p = popen("gnuplot 2>&1", "w");
+    if (!p) throw std::runtime_error("--plot: cannot run gnuplot: " + std::string(std::strerror(errno)));
+    std::fwrite(g.data(), 1, g.size(), p);
+    const int status = pclose(p);
+    if (status != 0) throw std::runtime_error("--plot: gnuplot failed drawing '" + path + "' (is gnuplot installed?)");
 }
 
 // Runs one filter over the frames: one row per frame (before the first loaded frame the
@@ -419,6 +511,9 @@ int track(int argc, char** argv)
         if (!o.compare) {
             const Scores s = score(est, truth, rate);
             print_scores(&s, nullptr, 1);
+            const std::vector<FeetRow>* e[1] = {&est};
+            const char* const names[1] = {improved ? "improved" : "faithful"};
+            if (!o.plot.empty()) plot(o.plot, truth, e, names, 1, &s);
         } else {
             // The other filter: the same options with the improvements off, or all on.
             track::SirConfig faithful = o.sir, better = o.sir;
@@ -429,6 +524,9 @@ int track(int argc, char** argv)
             const Scores s[2] = {score(improved ? other : est, truth, rate), score(improved ? est : other, truth, rate)};
             const char* const names[2] = {"faithful (Table 3.2)", "improved"};
             print_scores(s, names, 2);
+            const std::vector<FeetRow>* e[2] = {improved ? &other : &est, improved ? &est : &other};
+            const char* const short_names[2] = {"faithful", "improved"};
+            if (!o.plot.empty()) plot(o.plot, truth, e, short_names, 2, s);
         }
     }
     return 0;
