@@ -15,6 +15,7 @@
 
 #include "common.hpp"
 #include "csv.hpp"
+#include "niw/floor/filters.hpp"
 #include "niw/floor/geometry.hpp"
 #include "niw/track/sir.hpp"
 #include "verbs.hpp"
@@ -82,6 +83,9 @@ noise 0.3048 cm and 0.003048 rad, gamma 0.9, alpha 0.55, delta 0.55.
   --compare           with --truth: run the faithful and the improved filter (each with
                       its defaults and the other options given) and print their Table
                       3.1 side by side; the CSV is the one selected
+  --filter            first pass each frame through the data server's filters with
+                      [niw/floor]'s defaults (spike median of 3, re-zero of unloaded
+                      sensors, noise gate 0.5 N), as patches/aggregator.pd does
   --plot FILE.png     with --truth: draw each foot's x and y over time, estimated (both
                       filters with --compare) against true, contact shaded, as seed Figure
                       3.7 (needs gnuplot)
@@ -98,6 +102,7 @@ struct Options {
     std::string in, out, truth;
     std::string plot;  // --plot: Figure 3.7 into this PNG
     bool compare = false;
+    bool filter = false;  // --filter: the data server's filters first
 };
 
 // The improvements' settings (niw/track/sir.hpp) from SirConfig::improved(), or the seed's.
@@ -187,6 +192,8 @@ Options parse(int argc, char** argv)
             o.sir.systematic_resampling = true;
         } else if (a == "--limits") {
             o.sir.kinematic_limits = true;
+        } else if (a == "--filter") {
+            o.filter = true;
         } else if (take_option(argc, argv, i, "--plot", v)) {
             o.plot = v;
         } else if (a == "--compare") {
@@ -474,11 +481,22 @@ int track(int argc, char** argv)
         }
         times.push_back(row[0]);
     }
+    // The first frame's step: one frame period, as [niw/feet] takes it from its rate.
+    Options run = o;
+    if (times.size() > 1 && times[1] > times[0]) run.sir.default_dt_s = times[1] - times[0];
+    if (o.filter && !times.empty()) {
+        // The rate from the first two rows, as `niw contacts` takes it.
+        floor::FilterConfig fc;
+        fc.rate_hz = times.size() > 1 && times[1] > times[0] ? 1.0 / (times[1] - times[0]) : 100.0;
+        if (const char* why = floor::validate(fc)) throw UsageError{std::string("--filter: ") + why};
+        floor::FrameFilter filter(g.sensors(), fc);
+        for (std::size_t n = 0; n < times.size(); ++n) filter.process(std::span<float>(frames.data() + n * m, m));
+    }
     if (!o.truth.empty() && truth.size() != times.size())
         throw UsageError{o.truth + ": " + std::to_string(truth.size()) + " rows for " + std::to_string(times.size()) + " frames"};
 
     long skipped = 0;
-    const std::vector<FeetRow> est = run_filter(g, o.sir, init, times, frames, skipped);
+    const std::vector<FeetRow> est = run_filter(g, run.sir, init, times, frames, skipped);
     std::FILE* out = open_output(o.out);
     Closer close_out{out};
     std::string line = "t,left_x,left_y,left_theta,left_contact,right_x,right_y,right_theta,right_contact\n";
@@ -516,7 +534,7 @@ int track(int argc, char** argv)
             if (!o.plot.empty()) plot(o.plot, truth, e, names, 1, &s);
         } else {
             // The other filter: the same options with the improvements off, or all on.
-            track::SirConfig faithful = o.sir, better = o.sir;
+            track::SirConfig faithful = run.sir, better = run.sir;
             set_improvements(faithful, false);
             set_improvements(better, true);
             long other_skipped = 0;

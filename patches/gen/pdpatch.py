@@ -34,3 +34,197 @@ class Canvas:
 
     def render(self):
         return "\n".join([self.header] + self.lines + self.links) + "\n"
+
+
+def pressure_map_cells(m, x, y, c):
+    """The floor's 12 x 12 sensors as cells of c pixels (2 x 2 per tile, y up) at (x, y) on
+    canvas m, named $0-cell-K (K = 12 i + j), with the tile edges drawn over them."""
+    for i in range(12):
+        for j in range(12):
+            k = 12 * i + j
+            m.obj(x + j * c, y + (11 - i) * c,
+                  f"cnv 1 {c - 1} {c - 1} empty \\$0-cell-{k} empty 0 0 0 8 #fcfcfc #404040 0")
+    for t in range(7):  # tile edges every two cells
+        m.obj(x + 2 * t * c - 1, y, f"cnv 1 1 {12 * c} empty empty empty 0 0 0 8 #000000 #000000 0")
+        m.obj(x, y + 2 * t * c - 1, f"cnv 1 {12 * c} 1 empty empty empty 0 0 0 8 #000000 #000000 0")
+
+
+def pressure_map_driver(s, frames):
+    """In subpatch s: 20 times a second the latest frame from receiver `frames` colours the
+    cells $0-cell-K, white 0 N to red 250 N and more. Returns the [metro] box, whose ticks
+    can drive other drawing."""
+    lb = s.obj(10, 80, "loadbang")
+    tick = s.obj(10, 110, "metro 50")
+    rfr = s.obj(200, 80, f"r {frames}")
+    fs = s.obj(200, 140, "list store")
+    ase = s.obj(200, 170, "array set \\$0-map")
+    s.add("#N canvas 0 50 450 250 (subpatch) 0;\n#X array \\$0-map 144 float 0;\n"
+          "#X coords 0 400 144 0 200 140 1 0 0;\n#X restore 700 440 graph;")
+    td = s.obj(10, 140, "t b b b")
+    m144 = s.msg(10, 200, "144")
+    un = s.obj(10, 230, "until")
+    cnt = s.obj(10, 260, "f")
+    inc = s.obj(50, 260, "+ 1")
+    z = s.msg(60, 200, "0")
+    tff = s.obj(10, 290, "t f f")
+    mk = s.obj(110, 320, "makefilename \\$0-cell-%d")
+    tr = s.obj(10, 320, "tabread \\$0-map")
+    ex = s.obj(10, 350, "expr int(255*(1 - min(max($f1/250 \\, 0) \\, 1)))*257")
+    mfc = s.obj(10, 375, "makefilename #ff%04x")
+    mc = s.msg(10, 400, "color \\$1")
+    snd = s.obj(10, 430, "send")
+    s.chain(lb, tick, td)
+    s.wire(rfr, 0, fs, 1)
+    s.wire(td, 2, fs)
+    s.wire(fs, 0, ase)
+    s.wire(td, 1, z)
+    s.wire(z, 0, cnt, 1)
+    s.wire(td, 0, m144)
+    s.chain(m144, un, cnt, inc)
+    s.wire(inc, 0, cnt, 1)
+    s.wire(cnt, 0, tff)
+    s.wire(tff, 1, mk)
+    s.wire(mk, 0, snd, 1)
+    s.chain(tff, tr, ex, mfc, mc, snd)
+    return tick
+
+
+def ports_settings(name, listen_default, listen_what, connections):
+    """The `settings` subpatch of a server patch NAME.pd: the UDP port it listens on
+    (abstraction argument 1 or listen_default; receiver NAME-listen) -> $0-listen, the
+    [netsend] targets in `connections` as (argument, default port, receiver, send name,
+    label) -> connect/disconnect to the send name, and NAME-rate -> $0-rate. Every change
+    prints one line on [print NAME]."""
+    s = Canvas("#N canvas 80 80 900 560 settings 0;")
+    s.text(10, 10, "ports: the abstraction's arguments (0 or none = the default) \\, then the "
+           f"{name}-* receivers. Each change prints one line.", 100)
+    lb = s.obj(10, 50, "loadbang")
+    n = 1 + len(connections)
+    tb = s.obj(10, 80, "t" + " b" * n)
+    a1 = s.obj(10, 120, "f \\$1")
+    s1 = s.obj(10, 145, "sel 0")
+    d1 = s.msg(10, 170, f"{listen_default}")
+    rl = s.obj(80, 170, f"r {name}-listen")
+    ml = s.msg(10, 210, "listen \\$1")
+    sl = s.obj(10, 240, "s \\$0-listen")
+    pl = s.msg(120, 210, f"listening on port \\$1 for {listen_what}")
+    pr = s.obj(120, 500, f"print {name}")
+    s.wire(lb, 0, tb)
+    s.wire(tb, n - 1, a1)
+    s.chain(a1, s1, d1, ml, sl)
+    s.wire(s1, 1, ml)
+    s.wire(rl, 0, ml)
+    for src in (s1, d1, rl):
+        s.wire(src, 1 if src == s1 else 0, pl)
+    s.wire(pl, 0, pr)
+    for k, (argn, default_port, receiver, send, label) in enumerate(connections):
+        # the abstraction argument or the default port on localhost, and a receiver
+        # HOST PORT that reconnects (disconnect first)
+        x = 300 * (k + 1)
+        a = s.obj(x, 120, f"f \\${argn}")
+        z = s.obj(x, 145, "sel 0")
+        d = s.msg(x, 170, f"{default_port}")
+        m = s.msg(x, 195, "localhost \\$1")
+        r = s.obj(x + 110, 195, f"r {receiver}")
+        lst = s.obj(x, 225, "list")
+        t = s.obj(x, 250, "t a a b")
+        c = s.msg(x, 310, "connect \\$1 \\$2")
+        disc = s.msg(x + 120, 280, "disconnect")
+        p = s.msg(x + 40, 340, f"{label} to \\$1:\\$2")
+        out = s.obj(x, 400, f"s {send}")
+        s.wire(tb, n - 2 - k, a)
+        s.chain(a, z, d, m, lst, t)
+        s.wire(z, 1, m)
+        s.wire(r, 0, lst)
+        s.wire(t, 2, disc)
+        s.wire(t, 1, p)
+        s.wire(t, 0, c)
+        s.wire(c, 0, out)
+        s.wire(disc, 0, out)
+        s.wire(p, 0, pr)
+    rr = s.obj(10, 300, f"r {name}-rate")
+    mr = s.msg(10, 325, "rate \\$1")
+    sr = s.obj(10, 350, "s \\$0-rate")
+    s.chain(rr, mr, sr)
+    return s
+
+
+def stream_status(name, objects, second, second_fields, on_stop=None):
+    """The `status` subpatch of a server patch NAME.pd: one console line on [print NAME]
+    from the counters of [niw/floor] (receiver $0-floor-status) and of a second object
+    (receiver `second`, its status fields `second_fields`), on NAME-status, when a stream
+    starts, every 10 s while it runs, and when it stops (no frame on $0-frame-number for
+    1 s). Both objects get `status` from $0-status-request. on_stop: a message box sent
+    when a stream stops."""
+    s = Canvas("#N canvas 80 80 1000 560 status 0;")
+    s.text(10, 10, f"one console line from the counters of {objects}: on "
+           f"{name}-status \\, when a stream starts \\, every 10 s while it runs \\, and when "
+           "it stops (no frame for 1 s)", 120)
+    rs = s.obj(10, 60, f"r {name}-status")
+    st = s.obj(10, 90, "t b b")
+    ms = s.msg(60, 120, "status")
+    sst = s.obj(60, 150, "s \\$0-status-request")
+    rf = s.obj(200, 180, "r \\$0-floor-status")
+    rc = s.obj(700, 180, f"r {second}")
+    floor_fields = ["frames", "lost", "late", "badlength", "nonfinite", "malformed", "unknown", "incomplete"]
+    route_f = s.obj(200, 210, "route " + " ".join(floor_fields))
+    route_c = s.obj(700, 210, "route " + " ".join(second_fields))
+    ff = s.obj(10, 250, "f")
+    fields = floor_fields + second_fields
+    pk = s.obj(10, 290, "pack" + " f" * len(fields))
+    line = s.msg(10, 320, " ".join(f"{f} \\${k + 1}" for k, f in enumerate(fields)))
+    pr = s.obj(10, 500, f"print {name}")
+    s.wire(rs, 0, st)
+    s.wire(st, 1, ms)
+    s.wire(ms, 0, sst)
+    s.wire(st, 0, ff)
+    s.wire(rf, 0, route_f)
+    s.wire(rc, 0, route_c)
+    s.wire(route_f, 0, ff, 1)
+    for k in range(1, len(floor_fields)):
+        s.wire(route_f, k, pk, k)
+    for k in range(len(second_fields)):
+        s.wire(route_c, k, pk, len(floor_fields) + k)
+    s.chain(ff, pk, line, pr)
+    # stream start / stop / every 10 s
+    rn = s.obj(500, 60, "r \\$0-frame-number")
+    tn = s.obj(500, 90, "t b b")
+    dl = s.obj(500, 120, "delay 1000")
+    sp = s.obj(600, 120, "spigot 1")
+    tstart = s.obj(600, 150, "t b b")
+    m0 = s.msg(600, 400, "0")
+    mstart = s.msg(660, 400, "stream started")
+    tstop = s.obj(500, 150, "t b b b")
+    m1 = s.msg(520, 430, "1")
+    mstop = s.msg(450, 400, "stream stopped")
+    status_now = s.obj(360, 60, f"s {name}-status")
+    met = s.obj(800, 60, "metro 10000")
+    lb2 = s.obj(800, 30, "loadbang")
+    running = s.obj(800, 90, "spigot 0")
+    m1b = s.msg(880, 60, "1")
+    m0b = s.msg(920, 60, "0")
+    sst2 = s.obj(800, 120, f"s {name}-status")
+    s.wire(rn, 0, tn)
+    s.wire(tn, 0, dl)
+    s.wire(tn, 1, sp)
+    s.wire(sp, 0, tstart)
+    s.wire(tstart, 1, mstart)
+    s.wire(tstart, 1, m1b)
+    s.wire(tstart, 0, m0)
+    s.wire(m0, 0, sp, 1)
+    s.wire(mstart, 0, pr)
+    s.wire(dl, 0, tstop)
+    s.wire(tstop, 2, mstop)
+    if on_stop:
+        s.wire(tstop, 2, s.msg(330, 430, on_stop))
+    s.wire(tstop, 1, status_now)
+    s.wire(tstop, 0, m1)
+    s.wire(tstop, 0, m0b)
+    s.wire(m1, 0, sp, 1)
+    s.wire(m1b, 0, running, 1)
+    s.wire(m0b, 0, running, 1)
+    s.wire(mstop, 0, pr)
+    s.wire(lb2, 0, met)
+    s.wire(met, 0, running)
+    s.wire(running, 0, sst2)
+    return s

@@ -29,7 +29,7 @@ wait_for() {  # wait_for PATTERN N S
   return 1
 }
 check "floor-server.pd listens on the port it was given" wait_for "listening on port $listen" 1 10
-check "it sends contacts to the aggregator port given" wait_for "contacts/alive to localhost:$agg" 1 5
+check "it sends contacts to the aggregator port given" wait_for "and the frames as received to localhost:$agg" 1 5
 check "and TUIO to the port given" wait_for "2Dcur to localhost:$tuio" 1 5
 sleep 0.5
 

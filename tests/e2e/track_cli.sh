@@ -79,6 +79,16 @@ check "another seed differs" sh -c "! cmp -s '$work/feet.csv' '$work/feet3.csv'"
 "$niw" track - <"$work/frames.csv" >"$work/feet4.csv" 2>/dev/null
 check "stdin and stdout" cmp -s "$work/feet.csv" "$work/feet4.csv"
 
+# Only frames with the walker on the floor are scored; the rest are counted apart.
+check "the table says what it scored" grep -q "scored: the [0-9]* frames with a foot on the floor; not scored: [0-9]* frames with the walker off the floor" "$work/table.txt"
+check "label swaps counted" grep -q "swapped [0-9]* times" "$work/table.txt"
+# --plot: seed Figure 3.7 as a PNG (gnuplot); --filter: the data server's filters first.
+"$niw" track "$work/frames.csv" --truth "$work/truth.csv" --compare --plot "$work/fig.png" -o /dev/null 2>/dev/null
+check "--plot writes a PNG" sh -c "head -c 8 '$work/fig.png' | od -An -tx1 | grep -q '89 50 4e 47 0d 0a 1a 0a'"
+"$niw" track "$work/frames.csv" --filter -o "$work/feet_f.csv" 2>/dev/null
+check "--filter: one row per frame, other feet than unfiltered" \
+  sh -c "test \$(wc -l <'$work/feet_f.csv') -eq \$(wc -l <'$work/frames.csv') && ! cmp -s '$work/feet.csv' '$work/feet_f.csv'"
+
 # --- bad input: one line, exit 2 ------------------------------------------------------
 bad() {  # bad NAME FILE [ARGS...]
   local name=$1 file=$2; shift 2
@@ -96,6 +106,7 @@ bad "missing file" "$work/none.csv"
 bad "bad particles" "$work/frames.csv" --particles 0
 bad "unknown option" "$work/frames.csv" --frobnicate
 bad "--compare without --truth" "$work/frames.csv" --compare
+bad "--plot without --truth" "$work/frames.csv" --plot "$work/x.png"
 { head -1 "$work/frames.csv"; sed -n 30p "$work/frames.csv"; sed -n 20p "$work/frames.csv"; sed -n 31p "$work/frames.csv"; } >"$work/back.csv"
 "$niw" track "$work/back.csv" -o "$work/back_out.csv" 2>"$work/err.txt"
 check "time going backwards: exit 0, frame skipped" sh -c "test \$? -eq 0 && grep -q 'skipped 1' '$work/err.txt'"
