@@ -18,6 +18,7 @@ struct Verb {
 const Verb kVerbs[] = {
     {"fsr decode", niw::cli::fsr_decode, "shoe byte stream -> CSV t,ch0,ch1,ch2,ch3"},
     {"track", niw::cli::track, "force frames CSV -> feet CSV (SIR particle filter, seed section 3)"},
+    {"navigate", niw::cli::navigate, "contacts CSV -> map pan and zoom (the paradigms of seed section 2.1)"},
     {"contacts", niw::cli::contacts, "force frames CSV -> contacts CSV t,id,x,y,force"},
     {"sim shoe", niw::cli::sim_shoe, "run the shoe firmware in simavr, emit its bytes"},
     {"sim floor", niw::cli::sim_floor, "people on the floor -> force frames (CSV or OSC/UDP) + truth"},

@@ -63,6 +63,20 @@ Scripts (--script NAME, default cross):
   shift        standing with both feet down, every 8 s: shift the weight onto the left
                foot (85%, from 1 s, 0.6 s), over to the right (from 3.5 s, 1.2 s), back
                to the middle (from 6 s); the total force stays m g
+Navigation (seed 2.1; `niw navigate`), feet facing +x 0.2 m apart, steps 0.4 s in the air:
+  pivot        every 6 s at x = 0.76: stand 1.5 s; the left foot steps out one tile east
+               and one north of the right (the pivot: 0.43 m at 45 degrees), stays 2 s,
+               comes back
+  slide        every 6 s at x = 0.76: stand 1.5 s; the left foot lands 0.5 m north of the
+               right, rests 0.4 s, slides one tile east at 0.61 m/s and lifts while still
+               moving (a flick), comes back
+  tape         every 10 s: three steps east from x = 0.76 to 1.68 (beyond the magic tape,
+               0.35 m from the edge), stand 3 s, four steps back
+  arrow        every 6 s: standing among the classic interface's arrows (x = 0.46), the
+               left foot presses the north arrow for 1.5 s
+  slider       every 8 s: standing at x = 1.07, the right foot lands on the zoom slider
+               (the last column) at y = 0.45, slides up to y = 1.35 in 1.5 s, comes back
+  (--at X,Y moves them.)
 
 Crouch and jump variations (the defaults are the timelines above):
   --gesture-speed X   time scale of the movement: 0.6 faster, 1.6 slower (default 1);

@@ -11,5 +11,6 @@ int contacts(int argc, char** argv);    // niw contacts
 int dtw_match(int argc, char** argv);   // niw dtw
 int dtw_train(int argc, char** argv);   // niw dtw train
 int track(int argc, char** argv);       // niw track
+int navigate(int argc, char** argv);    // niw navigate
 
 }  // namespace niw::cli

@@ -3,6 +3,7 @@
 // walking scripts.
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -142,6 +143,8 @@ constexpr struct {
     {FloorScript::cross, "cross"},       {FloorScript::diagonal, "diagonal"}, {FloorScript::turn, "turn"},
     {FloorScript::stand, "stand"},       {FloorScript::one_foot, "one-foot"}, {FloorScript::crouch, "crouch"},
     {FloorScript::jump, "jump"},         {FloorScript::two_walkers, "two-walkers"}, {FloorScript::shift, "shift"},
+    {FloorScript::pivot, "pivot"},       {FloorScript::slide, "slide"},       {FloorScript::tape, "tape"},
+    {FloorScript::arrow, "arrow"},       {FloorScript::slider, "slider"},
 };
 }  // namespace
 
@@ -217,6 +220,54 @@ Walker::Walker(Kind kind, const WalkerParams& p, const Pose& at, std::uint64_t s
     landing_gain_ = (need_land - l0) / l1;
 }
 
+Walker::Walker(const WalkerParams& p, std::array<std::vector<FootMove>, 2> moves, double period_s, std::uint64_t seed)
+    : Walker(Kind::stand, p, Pose{}, seed)
+{
+    kind_ = Kind::moves;
+    if (!(period_s > 0.0)) throw std::invalid_argument("scripted moves need a period");
+    for (const auto& side : moves)
+        if (side.empty()) throw std::invalid_argument("scripted moves: each foot needs at least one move");
+    moves_ = std::move(moves);
+    moves_period_ = period_s;
+}
+
+WalkerState Walker::moves_state(double t) const
+{
+    WalkerState out;
+    const double tau = std::fmod(std::max(0.0, t), moves_period_);
+    std::array<double, 2> load{};
+    for (int side = 0; side < 2; ++side) {
+        const auto& mv = moves_[side];
+        std::size_t k = 0;
+        while (k + 1 < mv.size() && tau >= mv[k].end_s) ++k;
+        const FootMove& m = mv[k];
+        const double span = m.end_s - m.start_s;
+        const double u = span > 0.0 ? std::clamp((tau - m.start_s) / span, 0.0, 1.0) : 1.0;
+        const double w = m.steady ? u : min_jerk(u);
+        FootState& f = out.feet[side];
+        f.pose.x_m = m.from.x_m + w * (m.to.x_m - m.from.x_m);
+        f.pose.y_m = m.from.y_m + w * (m.to.y_m - m.from.y_m);
+        f.pose.theta_rad = wrap_angle(m.from.theta_rad + w * wrap_angle(m.to.theta_rad - m.from.theta_rad));
+        f.stance = m.contact;
+        if (m.contact) {
+            // weight taken over after landing, given away before lifting
+            const FootMove& prev = mv[(k + mv.size() - 1) % mv.size()];
+            const FootMove& next = mv[(k + 1) % mv.size()];
+            double l = 1.0;
+            if (!prev.contact) l *= smoothstep(m.start_s, m.start_s + kMoveLoadRamp_s, tau);
+            if (!next.contact) l *= 1.0 - smoothstep(m.end_s - kMoveLoadRamp_s, m.end_s, tau);
+            load[side] = std::max(l, 1e-3);
+        }
+        f.roll = swayed(standing_roll(), 0.2 * sway(1 + side, t), 0.1 * sway(3 + side, t));
+    }
+    // both down and fully loaded: half each, with the sway
+    const double share = load[0] >= 1.0 && load[1] >= 1.0 ? 0.5 + 0.03 * sway(0, t) : load[0] / (load[0] + load[1]);
+    const double weight = params_.mass_kg * kGravity;
+    out.feet[0].force_n = out.feet[0].stance ? weight * share : 0.0;
+    out.feet[1].force_n = out.feet[1].stance ? weight * (1.0 - share) : 0.0;
+    return out;
+}
+
 std::vector<GestureEvent> Walker::gestures(double seconds) const
 {
     std::vector<GestureEvent> out;
@@ -238,7 +289,10 @@ double Walker::sway(int k, double t) const
     return s / 3.0;
 }
 
-WalkerState Walker::state(double t_s) const { return kind_ == Kind::walk ? walk_state(t_s) : stand_state(t_s); }
+WalkerState Walker::state(double t_s) const
+{
+    return kind_ == Kind::walk ? walk_state(t_s) : kind_ == Kind::moves ? moves_state(t_s) : stand_state(t_s);
+}
 
 WalkerState Walker::walk_state(double t) const
 {
@@ -286,6 +340,7 @@ double Walker::body_force_n(double t) const
     case Kind::stand:
     case Kind::one_foot:
     case Kind::shift:
+    case Kind::moves:
         return weight;
     case Kind::crouch: {
         // F = m (g + z''), z the centre of mass going down by the depth and back up (no
@@ -460,6 +515,86 @@ Walker shuttle(const WalkerParams& p, std::uint64_t seed, Pose start, double dis
     return Walker(p, plan.take());
 }
 
+// The navigation scripts (seed 2.1 and 2.2.1), one repetition each; feet facing +x, the
+// left 0.1 m to the left of `at`, the right 0.1 m to its right. Steps take 0.4 s in the air.
+//   pivot   at x = 2.5 tiles: stand 1.5 s; the left foot steps out one tile east and one
+//           north of the right (the pivot: 0.43 m at 45 degrees) and stays 2 s; back; 6 s
+//   slide   at x = 2.5 tiles: stand 1.5 s; the left foot lands 0.5 m north of the right,
+//           rests 0.4 s, slides one tile east at a steady 0.61 m/s, lifts while still
+//           moving (a flick) and comes back; 6 s
+//   tape    from x = 2.5 tiles, three steps east to x = 5.5 tiles (1.68 m: past the magic
+//           tape, 0.35 m from the edge), stand 3 s, four steps back; 10 s
+//   arrow   standing in the middle of the classic interface's arrows (navigate.hpp's
+//           layout, x = 1.5 tiles), the left foot presses the north arrow for 1.5 s; 6 s
+//   slider  standing at x = 3.5 tiles, the right foot lands on the zoom slider (the last
+//           column) at y = 0.45 and slides up to y = 1.35 in 1.5 s; back; 8 s
+Walker navigation_walker(FloorScript script, const WalkerParams& p, const floor::Geometry& g, std::optional<Pose> at,
+                         std::uint64_t seed)
+{
+    // Feet lengthwise in the middle of a tile's column (the sole is 0.26 m long, a tile
+    // 0.3048 m): a foot put down flat across two tiles may read as two contacts.
+    const double tile = g.pitch_m, cy = g.depth_m() / 2.0;
+    Pose c{2.5 * tile, cy, 0.0};
+    if (script == FloorScript::arrow) c.x_m = 1.5 * tile;
+    if (script == FloorScript::slider) c.x_m = 3.5 * tile;
+    if (at) c = *at;
+    const auto pose = [](double x, double y) { return Pose{x, y, 0.0}; };
+    const Pose l0 = pose(c.x_m, c.y_m + 0.1), r0 = pose(c.x_m, c.y_m - 0.1);
+    std::array<std::vector<FootMove>, 2> m;
+    // A foot's timeline from a list of (until, pose, contact): it moves from where it was.
+    const auto plan = [&](int side, Pose start, std::initializer_list<std::tuple<double, Pose, bool>> steps) {
+        double t = 0.0;
+        Pose at_ = start;
+        for (const auto& [until, to, contact] : steps) {
+            m[side].push_back({t, until, at_, to, contact});
+            t = until;
+            at_ = to;
+        }
+    };
+    double period = 6.0;
+    switch (script) {
+    case FloorScript::pivot: {
+        const Pose ne = pose(r0.x_m + tile, r0.y_m + tile);  // 0.43 m out at 45 degrees
+        plan(0, l0, {{1.5, l0, true}, {1.9, ne, false}, {3.9, ne, true}, {4.3, l0, false}, {6.0, l0, true}});
+        plan(1, r0, {{6.0, r0, true}});
+        break;
+    }
+    case FloorScript::slide: {
+        const Pose s1 = pose(r0.x_m, r0.y_m + 0.5), s2 = pose(r0.x_m + tile, r0.y_m + 0.5);
+        plan(0, l0, {{1.5, l0, true}, {1.9, s1, false}, {2.3, s1, true}, {2.8, s2, true}, {3.2, l0, false}, {6.0, l0, true}});
+        m[0][3].steady = true;  // a flick: still moving as it lifts
+        plan(1, r0, {{6.0, r0, true}});
+        break;
+    }
+    case FloorScript::tape: {
+        period = 10.0;
+        const Pose r1 = pose(c.x_m + tile, r0.y_m), l1 = pose(c.x_m + 2 * tile, l0.y_m);
+        const Pose r2 = pose(c.x_m + 3 * tile, r0.y_m), l2 = pose(c.x_m + 3 * tile, l0.y_m);
+        plan(0, l0, {{1.6, l0, true}, {2.0, l1, false}, {2.8, l1, true}, {3.2, l2, false}, {6.0, l2, true},
+                     {6.4, l1, false}, {7.2, l1, true}, {7.6, l0, false}, {10.0, l0, true}});
+        plan(1, r0, {{1.0, r0, true}, {1.4, r1, false}, {2.2, r1, true}, {2.6, r2, false}, {6.6, r2, true},
+                     {7.0, r1, false}, {7.8, r1, true}, {8.2, r0, false}, {10.0, r0, true}});
+        break;
+    }
+    case FloorScript::arrow: {
+        const Pose north = pose(c.x_m, cy + tile + 0.03);
+        plan(0, l0, {{1.5, l0, true}, {1.9, north, false}, {3.4, north, true}, {3.8, l0, false}, {6.0, l0, true}});
+        plan(1, r0, {{6.0, r0, true}});
+        break;
+    }
+    case FloorScript::slider: {
+        period = 8.0;
+        const Pose z1 = pose(g.width_m() - tile / 2, 0.45), z2 = pose(g.width_m() - tile / 2, 1.35);
+        plan(0, l0, {{8.0, l0, true}});
+        plan(1, r0, {{1.5, r0, true}, {1.9, z1, false}, {2.3, z1, true}, {3.8, z2, true}, {4.2, r0, false}, {8.0, r0, true}});
+        break;
+    }
+    default:
+        throw std::invalid_argument("not a navigation script");
+    }
+    return Walker(p, std::move(m), period, seed);
+}
+
 }  // namespace
 
 std::vector<Walker> make_walkers(FloorScript script, const WalkerParams& p, const floor::Geometry& g, double seconds,
@@ -523,6 +658,13 @@ std::vector<Walker> make_walkers(FloorScript script, const WalkerParams& p, cons
         break;
     case FloorScript::shift:
         out.emplace_back(Walker::Kind::shift, p, stand_at, s0);
+        break;
+    case FloorScript::pivot:
+    case FloorScript::slide:
+    case FloorScript::tape:
+    case FloorScript::arrow:
+    case FloorScript::slider:
+        out.push_back(navigation_walker(script, p, g, at, s0));
         break;
     }
     return out;

@@ -102,8 +102,10 @@ struct WalkerParams {
 };
 const char* validate(const WalkerParams& p);  // why it is refused, or nullptr
 
-enum class FloorScript { cross, diagonal, turn, stand, one_foot, crouch, jump, two_walkers, shift };
-// "cross", "diagonal", "turn", "stand", "one-foot", "crouch", "jump", "two-walkers", "shift".
+enum class FloorScript { cross, diagonal, turn, stand, one_foot, crouch, jump, two_walkers, shift,
+                         pivot, slide, tape, arrow, slider };
+// "cross", "diagonal", "turn", "stand", "one-foot", "crouch", "jump", "two-walkers", "shift",
+// and the navigation scripts (seed 2.1, 2.2.1) "pivot", "slide", "tape", "arrow", "slider".
 const char* script_name(FloorScript s);
 bool parse_script(std::string_view name, FloorScript& out);
 
@@ -139,6 +141,16 @@ struct WalkerState {
     std::array<FootState, 2> feet;  // 0 left, 1 right
 };
 
+// A foot's scripted movement (the navigation scripts): between start_s and end_s from
+// `from` to `to` on a minimum-jerk path (at constant speed if `steady`), on the floor
+// (sliding when the poses differ) or in the air.
+struct FootMove {
+    double start_s = 0.0, end_s = 0.0;
+    Pose from, to;
+    bool contact = true;
+    bool steady = false;
+};
+
 struct Footfall {
     int side = 0;  // 0 left, 1 right
     Pose pose;
@@ -150,13 +162,18 @@ struct Footfall {
 // of time.
 class Walker {
 public:
-    enum class Kind { walk, stand, one_foot, crouch, jump, shift };
+    enum class Kind { walk, stand, one_foot, crouch, jump, shift, moves };
 
     // Walking along `footfalls` (in time order, sides alternating).
     Walker(const WalkerParams& p, std::vector<Footfall> footfalls);
     // Standing at `at` (midpoint between the feet, facing theta). Stands on the left foot
     // for one_foot. `seed` sets the postural sway.
     Walker(Kind kind, const WalkerParams& p, const Pose& at, std::uint64_t seed);
+    // Scripted feet: each side's moves cover [0, period_s) in order and repeat. While
+    // both feet are down they share the weight (with the postural sway); a foot about
+    // to lift or just landed takes or gives it over kMoveLoadRamp_s.
+    Walker(const WalkerParams& p, std::array<std::vector<FootMove>, 2> moves, double period_s, std::uint64_t seed);
+    static constexpr double kMoveLoadRamp_s = 0.2;
 
     WalkerState state(double t_s) const;
     double body_force_n(double t_s) const;  // the sum over both feet
@@ -185,6 +202,9 @@ private:
     double sway(int k, double t) const;
     WalkerState walk_state(double t) const;
     WalkerState stand_state(double t) const;
+    WalkerState moves_state(double t) const;
+    std::array<std::vector<FootMove>, 2> moves_;
+    double moves_period_ = 0.0;
 };
 
 // The walkers of a script. `at` places the standing scripts (default: facing +x with the

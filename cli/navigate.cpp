@@ -1,0 +1,180 @@
+// niw navigate: a contacts CSV (t,id,x,y,force; `niw contacts` writes it) -> the map's pan
+// and zoom under one of the paradigms of seed section 2.1 (niw/gesture/navigate.hpp), one
+// row per input frame: t,pan_x,pan_y,zoom (CONTRACTS.md section 4).
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "common.hpp"
+#include "csv.hpp"
+#include "niw/gesture/navigate.hpp"
+#include "verbs.hpp"
+
+namespace niw::cli {
+
+namespace {
+
+const char kUsage[] = R"(usage: niw navigate --paradigm classic|bezel|sliding|magic-tape [options] CONTACTS.csv
+
+Turns the floor's contact points (CSV t,id,x,y,force, one row per live contact per frame,
+as `niw contacts` writes them) into map navigation, as a paradigm of seed section 2.1
+does, and writes one row per input frame (each distinct t):
+t,pan_x,pan_y,zoom
+pan: the view's velocity in metres of map per second (the content moves the other way);
+zoom: the zoom level, 1 at the start, more than 1 zoomed in.
+
+  classic     four arrow buttons (north, south, east, west around x = 0.46, y = 0.91,
+              one tile out, 0.26 m square) pan at 0.5 m/s while pressed; a zoom slider
+              (x 1.52..1.83, y 0.26..1.57) sets the zoom, 1/4 at its bottom to 4 at its top
+  bezel       stand still for --dwell seconds, lift one foot: the other is the pivot;
+              that foot put down outside the pivot area (--radius around the pivot)
+              pans from the pivot towards it, 4 m/s per metre beyond the area
+  sliding     a pivot as for bezel; the other foot sliding outside the area drags the
+              map (the content follows the foot); released, it glides on and slows
+              (time constant --inertia)
+  magic-tape  walking inside the tape (--tape-inset from the floor's edges) does
+              nothing; beyond it the map pans from the floor's centre towards the
+              walker, 3 m/s per metre beyond the tape
+  Speeds are capped at --max-speed. Crouch and jump zoom come from the weight gestures
+  (patches/weight-gestures.pd), not from contacts.
+
+  CONTACTS.csv        the contacts; - for stdin
+  -o OUT              write the CSV to OUT (default: stdout)
+  --paradigm NAME     one of the four above (required)
+  --dwell S           how long a foot must stay still to become the pivot (default 1)
+  --radius M          the pivot area's radius (default 0.25)
+  --inertia S         sliding's glide time constant (default 0.8)
+  --tape-inset M      the magic tape's distance from the floor's edges (default 0.35)
+  --max-speed V       the largest pan speed, m/s (default 2)
+  --min-force N       contacts lighter than this are ignored (default 30)
+  --help              this text
+
+At the end one line on stderr: frames, and for bezel and sliding the pivots set. Bad
+input (a row without 5 values, a value that is not a finite number, an id that is not a
+whole number 0..2^24, time going backwards) gives a one-line error naming the line and
+exit status 2.
+)";
+
+struct Options {
+    std::string in, out;
+    bool have_paradigm = false;
+    gesture::Paradigm paradigm = gesture::Paradigm::bezel;
+    gesture::NavConfig nav;
+};
+
+Options parse(int argc, char** argv)
+{
+    Options o;
+    bool have_in = false;
+    std::string v;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (take_option(argc, argv, i, "--paradigm", v)) {
+            if (!gesture::parse_paradigm(v, o.paradigm))
+                throw UsageError{"--paradigm: '" + v + "' is not classic, bezel, sliding or magic-tape"};
+            o.have_paradigm = true;
+        } else if (take_option(argc, argv, i, "--dwell", v)) {
+            o.nav.pivot.dwell_s = parse_finite("--dwell", v);
+        } else if (take_option(argc, argv, i, "--radius", v)) {
+            o.nav.pivot.radius_m = parse_finite("--radius", v);
+        } else if (take_option(argc, argv, i, "--inertia", v)) {
+            o.nav.inertia_s = parse_finite("--inertia", v);
+        } else if (take_option(argc, argv, i, "--tape-inset", v)) {
+            o.nav.tape_inset_m = parse_finite("--tape-inset", v);
+        } else if (take_option(argc, argv, i, "--max-speed", v)) {
+            o.nav.max_speed = parse_finite("--max-speed", v);
+        } else if (take_option(argc, argv, i, "--min-force", v)) {
+            o.nav.pivot.min_force_n = parse_finite("--min-force", v);
+        } else if (take_option(argc, argv, i, "-o", v)) {
+            o.out = v;
+        } else {
+            take_input("navigate", a, o.in, have_in);
+        }
+    }
+    if (!o.have_paradigm) throw UsageError{"--paradigm: give classic, bezel, sliding or magic-tape"};
+    if (!have_in) throw UsageError{"no input: give a contacts CSV, or - for stdin"};
+    if (const char* why = gesture::validate(o.nav)) throw UsageError{why};
+    return o;
+}
+
+void put(std::string& s, double v, int decimals)
+{
+    char buf[64];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v + 0.0, std::chars_format::fixed, decimals);
+    s.append(buf, r.ptr);
+}
+
+struct Closer {
+    std::FILE* f;
+    ~Closer() { close_file(f); }
+};
+
+}  // namespace
+
+int navigate(int argc, char** argv)
+{
+    if (help_requested(argc, argv, kUsage)) return 0;
+    const Options o = parse(argc, argv);
+    const std::string name = o.in == "-" ? std::string("stdin") : o.in;
+    std::FILE* in = open_input(o.in);
+    Closer close_in{in};
+    NumberCsv csv(in, name, 5, "t,", true);
+    std::FILE* out = open_output(o.out);
+    Closer close_out{out};
+
+    gesture::Navigator nav(o.paradigm, o.nav);
+    std::vector<gesture::Cursor> frame;
+    std::string text = "t,pan_x,pan_y,zoom\n";
+    long frames = 0, pivots = 0;
+    bool had_pivot = false;
+    double t_frame = 0.0;
+    bool have_frame = false;
+    const auto flush = [&] {
+        const gesture::NavState& s = nav.update(t_frame, frame);
+        const bool p = nav.pivot().pivot().active;
+        pivots += p && !had_pivot;
+        had_pivot = p;
+        put(text, t_frame, 6);
+        text += ',';
+        put(text, s.pan_x, 6);
+        text += ',';
+        put(text, s.pan_y, 6);
+        text += ',';
+        put(text, s.zoom, 6);
+        text += '\n';
+        ++frames;
+        frame.clear();
+        if (text.size() > 65536) {
+            std::fwrite(text.data(), 1, text.size(), out);
+            text.clear();
+        }
+    };
+    double row[5];
+    while (csv.row(row)) {
+        const double t = row[0];
+        if (have_frame && t < t_frame)
+            throw UsageError{name + " line " + std::to_string(csv.line()) + ": time goes backwards"};
+        if (!(row[1] >= 0.0 && row[1] < 16777216.0 && row[1] == std::floor(row[1])))
+            throw UsageError{name + " line " + std::to_string(csv.line()) + ": id is not a whole number 0..2^24"};
+        if (have_frame && t > t_frame) flush();
+        t_frame = t;
+        have_frame = true;
+        frame.push_back({static_cast<std::uint32_t>(row[1]), row[2], row[3], row[4]});
+    }
+    if (have_frame) flush();
+    std::fwrite(text.data(), 1, text.size(), out);
+    if (std::fflush(out) != 0 || std::ferror(out))
+        throw std::runtime_error("cannot write '" + (o.out.empty() ? std::string("-") : o.out) + "': " + std::strerror(errno));
+    std::fprintf(stderr, "niw navigate: frames %ld, paradigm %s", frames, gesture::paradigm_name(o.paradigm));
+    if (o.paradigm == gesture::Paradigm::bezel || o.paradigm == gesture::Paradigm::sliding)
+        std::fprintf(stderr, ", pivots set %ld", pivots);
+    std::fprintf(stderr, "\n");
+    return 0;
+}
+
+}  // namespace niw::cli
