@@ -27,6 +27,7 @@
 #include "niw/io/osc.hpp"
 #include "niw/io/text.hpp"
 #include "niw/sim/floor_walker.hpp"
+#include "niw/sim/mocap.hpp"
 #include "verbs.hpp"
 
 namespace niw::cli {
@@ -129,6 +130,17 @@ Output:
   --events FILE       name,start,end: each crouch or jump's true start and end, seconds
                       (a crouch from leaving standing height to regaining it, a jump from
                       its countermovement to the end of the landing)
+  --mocap M.csv       motion capture of the feet: t,id,x,y,z, one row per visible marker
+                      per frame: a heel and a toe marker on each shoe (ids 1 left heel,
+                      2 left toe, 3 right heel, 4 right toe; the second walker 5-8), 0.1 m
+                      behind and ahead of the sole's midpoint, 2 cm up in stance and on a
+                      swing arc (8 cm more at most) in the air
+  --occlusion P       each foot hidden from the cameras in a frame with probability P
+                      (default 0)
+  --mocap-noise M     the markers' Gaussian noise, metres (default 0.001)
+  --mocap-udp HOST[:PORT]  with --udp: send the markers too, as /niw/mocap/marker (i id,
+                      f x, f y, f z), right after each frame, to HOST, port 9001 (the
+                      aggregator's) unless given (with --occlusion, --mocap-noise)
   --udp HOST[:PORT]   stream /niw/floor/frame (i frame number from 0, then 144 f) to
                       HOST, port 9000 unless given, paced in real time against the
                       monotonic clock (absolute deadlines n / rate); CSV outputs are
@@ -145,9 +157,12 @@ constexpr int kDefaultPort = 9000;
 
 struct Options {
     sim::FloorSimParams sim;
-    std::string out, truth, truth2, centroids, total, events, udp_host;
+    std::string out, truth, truth2, centroids, total, events, udp_host, mocap;
+    sim::MocapParams mocap_params;
     int udp_port = kDefaultPort;
-    bool udp = false, per_tile = false;
+    std::string mocap_host;
+    int mocap_port = 9001;  // the aggregator's
+    bool udp = false, per_tile = false, mocap_udp = false;
 };
 
 sim::Pose parse_at(const std::string& v)
@@ -165,30 +180,31 @@ sim::Pose parse_at(const std::string& v)
     return {p[0], p[1], p[2]};
 }
 
-void parse_udp(const std::string& v, Options& o)
+// HOST[:PORT] or [IPv6]:PORT for OPTION; the port stays `port` when not given.
+void parse_host_port(const char* option, const std::string& v, std::string& host_out, int& port_out)
 {
+    const std::string opt = option;
     std::string host = v, port;
     if (!v.empty() && v[0] == '[') {  // [IPv6]:PORT
         const std::size_t close = v.find(']');
-        if (close == std::string::npos) throw UsageError{"--udp: no ']' in '" + v + "'"};
+        if (close == std::string::npos) throw UsageError{opt + ": no ']' in '" + v + "'"};
         host = v.substr(1, close - 1);
         if (close + 1 < v.size()) {
-            if (v[close + 1] != ':') throw UsageError{"--udp: expected HOST:PORT, not '" + v + "'"};
+            if (v[close + 1] != ':') throw UsageError{opt + ": expected HOST:PORT, not '" + v + "'"};
             port = v.substr(close + 2);
         }
     } else if (const std::size_t colon = v.find(':'); colon != std::string::npos) {
-        if (v.find(':', colon + 1) != std::string::npos) throw UsageError{"--udp: write an IPv6 host as [HOST]:PORT"};
+        if (v.find(':', colon + 1) != std::string::npos) throw UsageError{opt + ": write an IPv6 host as [HOST]:PORT"};
         host = v.substr(0, colon);
         port = v.substr(colon + 1);
     }
-    if (host.empty()) throw UsageError{"--udp: no host in '" + v + "'"};
+    if (host.empty()) throw UsageError{opt + ": no host in '" + v + "'"};
     if (!port.empty() || v.find(':') != std::string::npos) {
-        const long p = parse_integer("--udp port", port);
-        if (p < 1 || p > 65535) throw UsageError{"--udp: port must be 1..65535, not '" + port + "'"};
-        o.udp_port = static_cast<int>(p);
+        const long p = parse_integer(opt + " port", port);
+        if (p < 1 || p > 65535) throw UsageError{opt + ": port must be 1..65535, not '" + port + "'"};
+        port_out = static_cast<int>(p);
     }
-    o.udp_host = host;
-    o.udp = true;
+    host_out = host;
 }
 
 Options parse(int argc, char** argv)
@@ -255,23 +271,36 @@ Options parse(int argc, char** argv)
         } else if (take_option(argc, argv, i, "--centroids", v)) {
             o.centroids = v;
         } else if (take_option(argc, argv, i, "--udp", v)) {
-            parse_udp(v, o);
+            parse_host_port("--udp", v, o.udp_host, o.udp_port);
+            o.udp = true;
         } else if (a == "--per-tile") {
             o.per_tile = true;
+        } else if (take_option(argc, argv, i, "--mocap", v)) {
+            o.mocap = v;
+        } else if (take_option(argc, argv, i, "--mocap-udp", v)) {
+            parse_host_port("--mocap-udp", v, o.mocap_host, o.mocap_port);
+            o.mocap_udp = true;
+        } else if (take_option(argc, argv, i, "--occlusion", v)) {
+            o.mocap_params.occlusion = parse_finite("--occlusion", v);
+        } else if (take_option(argc, argv, i, "--mocap-noise", v)) {
+            o.mocap_params.noise_m = parse_finite("--mocap-noise", v);
         } else {
             throw UsageError{"unknown option '" + io::printable(a) + "' (niw sim floor --help)"};
         }
     }
     if (const char* why = sim::validate(w)) throw UsageError{why};
     if (const char* why = sim::validate(o.sim.errors)) throw UsageError{why};
+    if (const char* why = sim::validate(o.mocap_params)) throw UsageError{why};
     if (o.per_tile && !o.udp) throw UsageError{"--per-tile needs --udp"};
+    if (o.mocap_udp && !o.udp) throw UsageError{"--mocap-udp needs --udp"};
     if (!o.truth2.empty() && o.sim.script != sim::FloorScript::two_walkers)
         throw UsageError{"--truth2 is for --script two-walkers"};
     if (!o.udp && o.out.empty()) o.out = "-";
     int to_stdout = 0;
-    for (const std::string* p : {&o.out, &o.truth, &o.truth2, &o.centroids, &o.total, &o.events})
+    for (const std::string* p : {&o.out, &o.truth, &o.truth2, &o.centroids, &o.total, &o.events, &o.mocap})
         to_stdout += *p == "-";
-    if (to_stdout > 1) throw UsageError{"only one of -o, --truth, --truth2, --centroids, --total and --events can be stdout"};
+    if (to_stdout > 1)
+        throw UsageError{"only one of -o, --truth, --truth2, --centroids, --total, --events and --mocap can be stdout"};
     return o;
 }
 
@@ -322,16 +351,35 @@ struct Outputs {
     std::FILE* centroids = nullptr;
     std::FILE* total = nullptr;
     std::FILE* events = nullptr;
+    std::FILE* mocap = nullptr;
+    sim::MocapRecorder recorder;
     Line line;
 
     ~Outputs()
     {
-        for (std::FILE* f : {frames, truth, truth2, centroids, total, events}) close_file(f);
+        for (std::FILE* f : {frames, truth, truth2, centroids, total, events, mocap}) close_file(f);
     }
     // Everything reached its file (a full disk shows here, not as a short CSV).
-    void finish()
+    void finish(const sim::MocapParams& mp)
     {
-        for (std::FILE* f : {frames, truth, truth2, centroids, total, events})
+        if (mocap) {
+            const auto markers = recorder.markers(mp);
+            for (std::size_t k = 0; k < markers.size(); ++k)
+                for (const sim::Marker& m : markers[k]) {
+                    line.clear();
+                    line.put(recorder.times()[k]);
+                    line.comma();
+                    line.put(m.id);
+                    line.comma();
+                    line.fixed(m.x_m, 6);
+                    line.comma();
+                    line.fixed(m.y_m, 6);
+                    line.comma();
+                    line.fixed(m.z_m, 6);
+                    line.write(mocap);
+                }
+        }
+        for (std::FILE* f : {frames, truth, truth2, centroids, total, events, mocap})
             if (f && (std::fflush(f) != 0 || std::ferror(f)))
                 throw std::runtime_error(std::string("write failed: ") + std::strerror(errno));
     }
@@ -372,6 +420,7 @@ struct Outputs {
             line.write(total);
         }
         const auto feet = sim.feet();
+        if (mocap) recorder.add(t, feet);
         if (truth) write_feet(truth, t, feet.first(2));
         if (truth2 && feet.size() >= 4) write_feet(truth2, t, feet.subspan(2, 2));
         if (centroids)
@@ -482,6 +531,7 @@ int sim_floor(int argc, char** argv)
     out.centroids = open_csv(o.centroids, "t,foot,x,y,force");
     out.total = open_csv(o.total, "value");
     out.events = open_csv(o.events, "name,start,end");
+    out.mocap = open_csv(o.mocap, "t,id,x,y,z");
     if (out.events)
         for (const sim::Walker& walker : sim.walkers())
             for (const sim::GestureEvent& e : walker.gestures(o.sim.seconds)) {
@@ -501,7 +551,7 @@ int sim_floor(int argc, char** argv)
             sim.frame(n, frame);
             out.write(sim, sim.time_s(n), frame);
         }
-        out.finish();
+        out.finish(o.mocap_params);
         std::fprintf(stderr, "niw sim floor: frames=%ld script=%s rate=%g seconds=%g\n", frames,
                      sim::script_name(o.sim.script), o.sim.rate_hz, o.sim.seconds);
         return 0;
@@ -515,6 +565,21 @@ int sim_floor(int argc, char** argv)
     std::signal(SIGTERM, on_signal);
     std::vector<uint8_t> packet(2048);
     io::OscWriter w(packet);
+    // The markers for --mocap-udp: the same run computed once ahead (a swing's arc needs
+    // its landing); the simulator is deterministic.
+    std::vector<std::vector<sim::Marker>> markers;
+    std::unique_ptr<UdpSender> mocap_udp;
+    if (o.mocap_udp) {
+        mocap_udp = std::make_unique<UdpSender>(o.mocap_host, o.mocap_port);
+        sim::FloorSimulator ahead(g, o.sim);
+        sim::MocapRecorder rec;
+        std::vector<float> scratch(static_cast<std::size_t>(g.sensors()));
+        for (long n = 0; n < frames; ++n) {
+            ahead.frame(n, scratch);
+            rec.add(ahead.time_s(n), ahead.feet());
+        }
+        markers = rec.markers(o.mocap_params);
+    }
     const std::string frame_tags = "i" + std::string(static_cast<std::size_t>(g.sensors()), 'f');
     long attempted = 0, sent_frames = 0, datagrams = 0, failed = 0, over_period = 0;
     double late_sum_us = 0.0, late_max_us = 0.0;
@@ -552,6 +617,19 @@ int sim_floor(int argc, char** argv)
                     ok = ok && one;
                 }
         }
+        if (o.mocap_udp)
+            for (const sim::Marker& mk : markers[static_cast<std::size_t>(n)]) {
+                w.clear();
+                w.begin_message("/niw/mocap/marker", "ifff");
+                w.add_int(mk.id);
+                w.add_float(static_cast<float>(mk.x_m));
+                w.add_float(static_cast<float>(mk.y_m));
+                w.add_float(static_cast<float>(mk.z_m));
+                w.end_message();
+                const bool one = w.ok() && mocap_udp->send(w.bytes());
+                ++datagrams;
+                failed += !one;
+            }
         const double late_us = static_cast<double>(now_ns() - deadline) / 1000.0;
         late_sum_us += late_us;
         late_max_us = std::max(late_max_us, late_us);
@@ -559,7 +637,7 @@ int sim_floor(int argc, char** argv)
         sent_frames += ok;
         out.write(sim, sim.time_s(n), frame);
     }
-    out.finish();
+    out.finish(o.mocap_params);
     std::fprintf(stderr,
                  "niw sim floor: frames=%ld sent=%ld datagrams=%ld failed=%ld script=%s rate=%g seconds=%g "
                  "late_mean_us=%.1f late_max_us=%.1f late_over_period=%ld%s\n",

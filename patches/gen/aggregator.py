@@ -127,7 +127,9 @@ for name, what in [
 m.text(10, y + 4, "Other /niw/... packets on the same port (/niw/contact \\, /niw/contacts/alive "
        "from floor-server.pd \\, /niw/mocap/marker) go to [oscparse] and out on the receiver "
        "aggregator-osc for other parts of the aggregator \\; the frames go to [niw/floor] \\, "
-       "which counts malformed packets and reports them at most once a second.", 130)
+       "which counts malformed packets and reports them at most once a second. When "
+       "/niw/mocap/marker arrives (heel and toe markers: ids 1 2 left \\, 3 4 right) [niw/fuse] "
+       "fuses them with the tracked feet: /niw/foot/fused left|right x y z yaw force.", 130)
 
 X, Y = 10, 360
 m.text(X, Y - 25, "the chain")
@@ -180,8 +182,34 @@ m.wire(tp, 0, gate_other)
 m.chain(rl, nr, tp)
 m.chain(gate_floor, op0, op, fl)
 m.wire(gate_other, 0, osp)
-oso = m.obj(X + 420, Y + 265, "s aggregator-osc")
-m.wire(osp, 0, oso)
+ost = m.obj(X + 420, Y + 265, "list trim")
+oso = m.obj(X + 560, Y + 295, "s aggregator-osc")
+m.chain(osp, ost, oso)
+# the fusion: /niw/mocap/marker, the floor's contacts and the tracker's feet -> [niw/fuse]
+FX, FY = X + 620, Y + 330
+orn = m.obj(FX, FY, "route niw")
+ork = m.obj(FX, FY + 25, "route mocap contact contacts")
+orm = m.obj(FX, FY + 55, "route marker")
+opm = m.obj(FX, FY + 85, "list prepend marker")
+opc = m.obj(FX + 160, FY + 55, "list prepend contact")
+ora = m.obj(FX + 330, FY + 55, "route alive")
+opa = m.obj(FX + 330, FY + 85, "list prepend alive")
+otr = m.obj(FX, FY + 115, "list trim")
+fu = m.obj(FX, FY + 150, "niw/fuse")
+m.text(FX + 90, FY + 150, "from the first marker on: each foot fused", 24)
+fro = m.obj(FX, FY + 185, "route left right")
+fpl = m.obj(FX, FY + 215, "list prepend left")
+fpr = m.obj(FX + 150, FY + 215, "list prepend right")
+fof = m.obj(FX, FY + 245, "oscformat -f sfffff niw foot fused")
+m.wire(ost, 0, orn)
+m.chain(orn, ork, orm, opm, otr, fu, fro, fpl, fof)
+m.wire(ork, 1, opc)
+m.wire(opc, 0, otr)
+m.wire(ork, 2, ora)
+m.wire(ora, 0, opa)
+m.wire(opa, 0, otr)
+m.wire(fro, 1, fpr)
+m.wire(fpr, 0, fof)
 for r in (rfs, rrt, rsq):
     m.wire(r, 0, fl)
 m.wire(rrt, 0, ft)
@@ -199,6 +227,8 @@ m.wire(ro, 1, prr)
 m.wire(pl, 0, of)
 m.wire(prr, 0, of)
 m.wire(of, 0, ns)
+m.wire(fof, 0, ns)
+m.wire(ft, 0, fu)  # the tracker's feet into the fusion
 m.wire(rcl, 0, ns)
 m.wire(ft, 1, info)
 m.wire(info, 0, scl)

@@ -5,7 +5,8 @@
 # [niw/floor] -> [niw/feet 1000 1] -> /niw/foot to oscdump (liblo-tools). Every frame gives
 # a left and a right /niw/foot, the same feet as `niw track --filter --improved
 # --particles 1000` computes offline from the same frames; bad packets sent straight to the
-# aggregator are counted, never crash it, and the stream goes on.
+# aggregator are counted, never crash it, and the stream goes on; with motion capture
+# markers arriving too, [niw/fuse] gives each foot fused from both.
 set -u
 . "$(dirname "$0")/lib/common.sh"
 py=/usr/bin/python3
@@ -108,6 +109,47 @@ check "the bad packets were counted (1 malformed, 1 bad length, 1 not finite: he
   grep -q "aggregator: frames 801 lost 1 late 0 badlength 1 nonfinite 1 malformed 1 unknown 0" "$work/agg.txt"
 check "and reported, one line each kind" test "$(grep -c 'error' "$work/agg.txt")" -le 3
 check "the tracker went on: /niw/foot kept coming" test "$(grep -c ' /niw/foot ' "$work/feet.txt")" -gt "$(grep -c ' /niw/foot ' "$work/feet1.txt")"
+# Motion capture: the same kind of walk with markers on both shoes (/niw/mocap/marker right
+# after each frame), 30% of the feet occluded at random: [niw/fuse] sends
+# /niw/foot/fused left|right x y z yaw force, close to the truth (markers, 1 mm noise)
+# where the force tracker alone is not.
+cp "$work/feet.txt" "$work/feet2.txt"
+"$niw" sim floor --script cross --seconds 6 --rate 100 --noise 0.57 --seed 5 --udp "localhost:$listen" \
+  --mocap-udp "localhost:$agg" --occlusion 0.3 --truth "$work/truth3.csv" 2> "$work/sim3.txt"
+check "the third stream stopped" wait_for "$work/agg.txt" "stream stopped" 3 5
+sleep 0.3
+"$py" - "$work" <<'PYEOF' || fails=$((fails + 1))
+import csv, math, sys
+work = sys.argv[1]
+skip = sum(1 for _ in open(f"{work}/feet2.txt"))
+lines = [l.replace('"', "").split() for l in list(open(f"{work}/feet.txt"))[skip:]]
+truth = [[float(v) for v in r] for r in list(csv.reader(open(f"{work}/truth3.csv")))[1:]]
+# frame k of the tracked stream: the k-th /niw/foot left; the walk starts off the floor
+plain = [l for l in lines if l[1] == "/niw/foot" and l[3] == "left"]
+offset = len(truth) - len(plain)
+k, fused, track = -1, {0: [], 1: []}, {0: [], 1: []}
+for l in lines:
+    if l[1] == "/niw/foot":
+        side = 0 if l[3] == "left" else 1
+        k += side == 0
+        tr = truth[offset + k]
+        track[side].append(math.hypot(float(l[4]) - tr[1 + 4 * side], float(l[5]) - tr[2 + 4 * side]))
+    elif l[1] == "/niw/foot/fused" and k >= 0:
+        side = 0 if l[3] == "left" else 1
+        tr = truth[offset + k]
+        fused[side].append((math.hypot(float(l[4]) - tr[1 + 4 * side], float(l[5]) - tr[2 + 4 * side]), float(l[6])))
+ok = all(fused[s] for s in (0, 1))
+rms = lambda v: math.sqrt(sum(x * x for x in v) / len(v)) if v else math.inf
+ef = rms([e for s in (0, 1) for e, _ in fused[s]])
+et = rms([e for s in (0, 1) for e in track[s]])
+zs = [z for s in (0, 1) for _, z in fused[s]]
+print(("ok   " if ok and len(zs) > 1000 else "FAIL ") + f"/niw/foot/fused for both feet ({len(zs)} messages)")
+print(("ok   " if ef < 0.03 and ef < et / 3 else "FAIL ") +
+      f"fused within 3 cm rms of the truth with 30% occlusion ({ef * 100:.1f} cm; the force tracker alone {et * 100:.0f} cm)")
+print(("ok   " if zs and -0.02 < min(zs) and max(zs) < 0.2 else "FAIL ") +
+      f"heights plausible ({min(zs, default=0):.3f}..{max(zs, default=0):.3f} m)")
+sys.exit(0 if ok and len(zs) > 1000 and ef < 0.03 and ef < et / 3 and -0.02 < min(zs) and max(zs) < 0.2 else 1)
+PYEOF
 check "the data server printed no error" bash -c "! grep -qi error '$work/fs.txt'"
 kill $agg_pid $fs_pid 2>/dev/null
 if [ $fails -ne 0 ]; then sed 's/^/    agg | /' "$work/agg.txt" | tail -20; fi
