@@ -92,4 +92,12 @@ std::string executable_dir()
     return slash == std::string::npos ? "." : s.substr(0, slash);
 }
 
+void append_number(std::string& s, double v, int decimals)
+{
+    char buf[64];
+    const auto r = decimals < 0 ? std::to_chars(buf, buf + sizeof buf, v + 0.0)
+                                : std::to_chars(buf, buf + sizeof buf, v + 0.0, std::chars_format::fixed, decimals);
+    s.append(buf, r.ptr);
+}
+
 }  // namespace niw::cli

@@ -17,6 +17,15 @@ std::FILE* open_input(const std::string& path);
 // Opens OUT for writing ("" or "-" is stdout); throws UsageError on failure.
 std::FILE* open_output(const std::string& path);
 void close_file(std::FILE* f);
+// Closes such a file when it goes out of scope.
+struct FileCloser {
+    std::FILE* f;
+    ~FileCloser() { close_file(f); }
+};
+
+// Appends v to s: with `decimals` digits after the point, or (decimals < 0) the shortest
+// text that reads back as the same double; never "-0".
+void append_number(std::string& s, double v, int decimals = -1);
 
 // Parses a number or throws UsageError("OPTION: 'TEXT' is not a number").
 double parse_number(std::string_view option, std::string_view text);

@@ -131,14 +131,6 @@ private:
     std::vector<double> row_;
 };
 
-// Shortest text that reads back as the same double.
-void put(std::string& s, double v, int decimals = -1)
-{
-    char buf[64];
-    const auto r = decimals < 0 ? std::to_chars(buf, buf + sizeof buf, v + 0.0)
-                                : std::to_chars(buf, buf + sizeof buf, v + 0.0, std::chars_format::fixed, decimals);
-    s.append(buf, r.ptr);
-}
 
 }  // namespace
 
@@ -148,10 +140,7 @@ int contacts(int argc, char** argv)
     Options o = parse(argc, argv);
     const floor::Geometry g = floor::niw_floor();
     std::FILE* in = open_input(o.in);
-    struct Closer {
-        std::FILE* f;
-        ~Closer() { close_file(f); }
-    } close_in{in};
+    FileCloser close_in{in};
     FrameReader reader(in, o.in == "-" ? std::string("stdin") : o.in, g.sensors());
 
     // The first two rows give the rate unless --rate does.
@@ -165,10 +154,7 @@ int contacts(int argc, char** argv)
     if (const char* why = floor::validate(o.filter)) throw UsageError{why};
 
     std::FILE* out = open_output(o.out);
-    struct OutCloser {
-        std::FILE* f;
-        ~OutCloser() { close_file(f); }
-    } close_out{out};
+    FileCloser close_out{out};
     std::fputs("t,id,x,y,force\n", out);
 
     floor::FrameFilter filter(g.sensors(), o.filter);
@@ -181,15 +167,15 @@ int contacts(int argc, char** argv)
         floor::compute_features(g, values, features);
         for (const floor::Contact& c : tracker.update(features)) {
             line.clear();
-            put(line, t);
+            append_number(line, t);
             line += ',';
             line += std::to_string(c.id);
             line += ',';
-            put(line, c.position.x_m, 6);
+            append_number(line, c.position.x_m, 6);
             line += ',';
-            put(line, c.position.y_m, 6);
+            append_number(line, c.position.y_m, 6);
             line += ',';
-            put(line, c.force_n, 4);
+            append_number(line, c.force_n, 4);
             line += '\n';
             std::fwrite(line.data(), 1, line.size(), out);
             ++rows;

@@ -247,10 +247,7 @@ int fsr_decode(int argc, char** argv)
     const fsr::Calibration cal = load_calibration(o.calibration, newtons);
     Input in(o.in, o.baud);
     std::FILE* out = open_output(o.out);
-    struct Closer {
-        std::FILE* f;
-        ~Closer() { close_file(f); }
-    } closer{out};
+    FileCloser closer{out};
 
     fsr::StreamDecoder decoder(o.protocol);
     CsvOut csv(out, o.rate_hz, newtons);

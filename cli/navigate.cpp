@@ -102,17 +102,6 @@ Options parse(int argc, char** argv)
     return o;
 }
 
-void put(std::string& s, double v, int decimals)
-{
-    char buf[64];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v + 0.0, std::chars_format::fixed, decimals);
-    s.append(buf, r.ptr);
-}
-
-struct Closer {
-    std::FILE* f;
-    ~Closer() { close_file(f); }
-};
 
 }  // namespace
 
@@ -122,10 +111,10 @@ int navigate(int argc, char** argv)
     const Options o = parse(argc, argv);
     const std::string name = o.in == "-" ? std::string("stdin") : o.in;
     std::FILE* in = open_input(o.in);
-    Closer close_in{in};
+    FileCloser close_in{in};
     NumberCsv csv(in, name, 5, "t,", true);
     std::FILE* out = open_output(o.out);
-    Closer close_out{out};
+    FileCloser close_out{out};
 
     gesture::Navigator nav(o.paradigm, o.nav);
     std::vector<gesture::Cursor> frame;
@@ -139,13 +128,13 @@ int navigate(int argc, char** argv)
         const bool p = nav.pivot().pivot().active;
         pivots += p && !had_pivot;
         had_pivot = p;
-        put(text, t_frame, 6);
+        append_number(text, t_frame, 6);
         text += ',';
-        put(text, s.pan_x, 6);
+        append_number(text, s.pan_x, 6);
         text += ',';
-        put(text, s.pan_y, 6);
+        append_number(text, s.pan_y, 6);
         text += ',';
-        put(text, s.zoom, 6);
+        append_number(text, s.zoom, 6);
         text += '\n';
         ++frames;
         frame.clear();

@@ -219,17 +219,6 @@ struct FeetRow {
     std::array<bool, 2> contact{};
 };
 
-void put(std::string& s, double v, int decimals)
-{
-    char buf[64];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v + 0.0, std::chars_format::fixed, decimals);
-    s.append(buf, r.ptr);
-}
-
-struct Closer {
-    std::FILE* f;
-    ~Closer() { close_file(f); }
-};
 
 // Seed Table 3.1 and the labelling and contact scores of `est` against `truth` (row by
 // row; the shorter decides). Only frames with the walker on the floor are scored: at
@@ -357,15 +346,15 @@ void plot(const std::string& path, const std::vector<FeetRow>& truth, const std:
     double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
     const std::size_t n = truth.size();
     for (std::size_t t = 0; t < n; ++t) {
-        put(g, truth[t].t, 4);
+        append_number(g, truth[t].t, 4);
         for (int f = 0; f < 2; ++f) {
-            for (double v : {truth[t].x[f], truth[t].y[f], truth[t].contact[f] ? 1.0 : 0.0}) g += ' ', put(g, v, 4);
+            for (double v : {truth[t].x[f], truth[t].y[f], truth[t].contact[f] ? 1.0 : 0.0}) g += ' ', append_number(g, v, 4);
             lo[0] = std::min(lo[0], truth[t].x[f]), hi[0] = std::max(hi[0], truth[t].x[f]);
             lo[1] = std::min(lo[1], truth[t].y[f]), hi[1] = std::max(hi[1], truth[t].y[f]);
         }
         for (int m = 0; m < filters; ++m)
             for (int f = 0; f < 2; ++f)
-                for (double v : {(*est[m])[t].x[f], (*est[m])[t].y[f]}) g += ' ', put(g, v, 4);
+                for (double v : {(*est[m])[t].x[f], (*est[m])[t].y[f]}) g += ' ', append_number(g, v, 4);
         g += '\n';
     }
     g += "EOD\n";
@@ -446,13 +435,13 @@ int track(int argc, char** argv)
     const Options o = parse(argc, argv);
     const floor::Geometry g = floor::niw_floor();
     std::FILE* in = open_input(o.in);
-    Closer close_in{in};
+    FileCloser close_in{in};
     NumberCsv csv(in, o.in == "-" ? std::string("stdin") : o.in, static_cast<std::size_t>(g.sensors() + 1), "t,");
 
     std::vector<FeetRow> truth;
     if (!o.truth.empty()) {
         std::FILE* tf = open_input(o.truth);
-        Closer close_truth{tf};
+        FileCloser close_truth{tf};
         NumberCsv tr(tf, o.truth, 9, "t,");
         std::array<double, 9> v{};
         while (tr.row(v)) {
@@ -498,17 +487,17 @@ int track(int argc, char** argv)
     long skipped = 0;
     const std::vector<FeetRow> est = run_filter(g, run.sir, init, times, frames, skipped);
     std::FILE* out = open_output(o.out);
-    Closer close_out{out};
+    FileCloser close_out{out};
     std::string line = "t,left_x,left_y,left_theta,left_contact,right_x,right_y,right_theta,right_contact\n";
     for (const FeetRow& r : est) {
-        put(line, r.t, 6);
+        append_number(line, r.t, 6);
         for (int f = 0; f < 2; ++f) {
             line += ',';
-            put(line, r.x[f], 6);
+            append_number(line, r.x[f], 6);
             line += ',';
-            put(line, r.y[f], 6);
+            append_number(line, r.y[f], 6);
             line += ',';
-            put(line, r.theta[f], 6);
+            append_number(line, r.theta[f], 6);
             line += r.contact[f] ? ",1" : ",0";
         }
         line += '\n';

@@ -22,24 +22,16 @@ pd -nogui -nosound -stderr -path "$top/build/pd" -open "$top/patches/floor-serve
    -send "floor-server-tuio localhost 19433" > "$work/fs.txt" 2>&1 &
 fs_pid=$!
 
-wait_for() {  # wait_for FILE PATTERN N S: FILE has N lines matching PATTERN within S seconds
-  local k
-  for k in $(seq $((${4} * 10))); do
-    [ "$(grep -c -- "$2" "$1")" -ge "$3" ] && return 0
-    sleep 0.1
-  done
-  return 1
-}
-check "aggregator.pd listens on the port it was given" wait_for "$work/agg.txt" "listening on port $agg" 1 10
-check "it sends /niw/foot to the clients' port given" wait_for "$work/agg.txt" "/niw/foot to localhost:$clients" 1 5
+check "aggregator.pd listens on the port it was given" wait_for_lines "$work/agg.txt" "listening on port $agg" 1 10
+check "it sends /niw/foot to the clients' port given" wait_for_lines "$work/agg.txt" "/niw/foot to localhost:$clients" 1 5
 check "floor-server.pd passes frames to the aggregator" \
-  wait_for "$work/fs.txt" "and the frames as received to localhost:$agg" 1 10
+  wait_for_lines "$work/fs.txt" "and the frames as received to localhost:$agg" 1 10
 sleep 0.5
 
 # A walk across the floor at 100 Hz, sensor noise 1% of body weight (0.57 N per sensor).
 "$niw" sim floor --script cross --seconds 6 --rate 100 --noise 0.57 --seed 3 --udp "localhost:$listen" \
   -o "$work/frames.csv" --truth "$work/truth.csv" 2> "$work/sim.txt"
-check "the aggregator saw the stream stop" wait_for "$work/agg.txt" "stream stopped" 1 5
+check "the aggregator saw the stream stop" wait_for_lines "$work/agg.txt" "stream stopped" 1 5
 check "it counted all 600 frames, none lost or malformed" \
   grep -q "aggregator: frames 600 lost 0 late 0 badlength 0 nonfinite 0 malformed 0 unknown 0" "$work/agg.txt"
 check "the tracker is tracking" grep -q "aggregator: .* tracking 1" "$work/agg.txt"
@@ -102,7 +94,7 @@ s.sendto(msg("/niw/mocap/marker", "ifff", 1, 0.5, 0.5, 0.1), ("127.0.0.1", port)
 EOF
 sleep 0.5
 "$niw" sim floor --script cross --seconds 2 --rate 100 --noise 0.57 --udp "localhost:$listen" 2> "$work/sim2.txt"
-check "the second stream stopped" wait_for "$work/agg.txt" "stream stopped" 2 5
+check "the second stream stopped" wait_for_lines "$work/agg.txt" "stream stopped" 2 5
 # frame 600 (143 values) is dropped, so counts as lost too; frame 601's NaN is held at the
 # sensor's last value and the frame used
 check "the bad packets were counted (1 malformed, 1 bad length, 1 not finite: held), every good frame too" \
@@ -116,7 +108,7 @@ check "the tracker went on: /niw/foot kept coming" test "$(grep -c ' /niw/foot '
 cp "$work/feet.txt" "$work/feet2.txt"
 "$niw" sim floor --script cross --seconds 6 --rate 100 --noise 0.57 --seed 5 --udp "localhost:$listen" \
   --mocap-udp "localhost:$agg" --occlusion 0.3 --truth "$work/truth3.csv" 2> "$work/sim3.txt"
-check "the third stream stopped" wait_for "$work/agg.txt" "stream stopped" 3 5
+check "the third stream stopped" wait_for_lines "$work/agg.txt" "stream stopped" 3 5
 sleep 0.3
 "$py" - "$work" <<'PYEOF' || fails=$((fails + 1))
 import csv, math, sys

@@ -21,23 +21,15 @@ pd -nogui -nosound -stderr -path "$top/build/pd" -open "$top/patches/floor-serve
    -send "floor-server-tuio localhost 19454" -send "floor-server-forward 0" \
    -send "weight-gestures-osc localhost 19455" > "$work/fs.txt" 2>&1 &
 
-wait_for() {  # wait_for FILE PATTERN N S
-  local k
-  for k in $(seq $((${4} * 10))); do
-    [ "$(grep -c -- "$2" "$1")" -ge "$3" ] && return 0
-    sleep 0.1
-  done
-  return 1
-}
 send() { $py -c 'import socket, sys; socket.socket(socket.AF_INET, socket.SOCK_DGRAM).sendto(sys.argv[1].encode() + b";\n", ("127.0.0.1", int(sys.argv[2])))' "$1" $remote; }
-check "map-navigation.pd listens on the port it was given" wait_for "$work/map.txt" "listening on port $map" 1 10
-check "and sends to the port given" wait_for "$work/map.txt" "to localhost:$out" 1 5
-check "floor-server.pd is up" wait_for "$work/fs.txt" "listening on port $listen" 1 10
+check "map-navigation.pd listens on the port it was given" wait_for_lines "$work/map.txt" "listening on port $map" 1 10
+check "and sends to the port given" wait_for_lines "$work/map.txt" "to localhost:$out" 1 5
+check "floor-server.pd is up" wait_for_lines "$work/fs.txt" "listening on port $listen" 1 10
 sleep 0.5
 
 # 1) bezel: stand, lift the left foot, put it down 0.43 m north-east of the right
 "$niw" sim floor --script pivot --seconds 5 --rate 100 --udp "localhost:$listen" 2>/dev/null
-check "the pivot was set (console)" wait_for "$work/map.txt" "pivot set: contact" 1 3
+check "the pivot was set (console)" wait_for_lines "$work/map.txt" "pivot set: contact" 1 3
 sleep 0.3
 cp "$work/nav.txt" "$work/nav1.txt"
 # 2) a crouch's zoom, as weight-gestures sends it

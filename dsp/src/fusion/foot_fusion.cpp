@@ -21,6 +21,7 @@ const char* validate(const FusionConfig& c)
     if (!(std::isfinite(c.floor_tolerance_m) && c.floor_tolerance_m >= 0.0)) return "fusion: floor tolerance must be 0 or more";
     if (!(std::isfinite(c.marker_offset_m) && c.marker_offset_m >= 0.0)) return "fusion: marker offset must be 0 or more";
     if (!(std::isfinite(c.marker_fresh_s) && c.marker_fresh_s >= 0.0)) return "fusion: marker freshness must be 0 s or more";
+    if (!(std::isfinite(c.marker_trust_s) && c.marker_trust_s >= 0.0)) return "fusion: marker trust must be 0 s or more";
     return nullptr;
 }
 
@@ -184,6 +185,11 @@ void FootFusion::force(double t, double x, double y, double yaw, bool contact, d
     if (fresh) {
         // markers are seen: the force estimate is only checked against them
         if (contact && std::hypot(x - marker_p_(0), y - marker_p_(1)) > config_.disagree_m) ++counters_.disagreements;
+        publish();
+        return;
+    }
+    if (t - marker_t_ <= config_.marker_trust_s && std::hypot(x - x_(0), y - x_(1)) > config_.disagree_m) {
+        ++counters_.disagreements;
         publish();
         return;
     }

@@ -9,3 +9,12 @@ check() {  # check NAME CONDITION...
   local name=$1; shift
   if "$@"; then echo "ok   $name"; else echo "FAIL $name"; fails=$((fails + 1)); fi
 }
+# wait_for FILE PATTERN N SECONDS: FILE has N lines matching PATTERN within SECONDS.
+wait_for_lines() {
+  local k
+  for k in $(seq $(($4 * 10))); do
+    [ "$(grep -c -- "$2" "$1")" -ge "$3" ] && return 0
+    sleep 0.1
+  done
+  return 1
+}

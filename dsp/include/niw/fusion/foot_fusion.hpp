@@ -11,7 +11,9 @@
 //     refused, unless it repeats for accept_after updates in a row (then the filter resets
 //     onto the markers: they were right, the filter had drifted);
 //   - force and markers that disagree (both in contact, farther apart than disagree_m) are
-//     counted; the force estimate is then not used (markers are trusted).
+//     counted; the force estimate is then not used (markers are trusted); nor, within
+//     marker_trust_s of the last markers, is a force estimate that far from the prediction
+//     (a short occlusion is carried by the markers' motion, not by a wrong tracker).
 // Out: fused position, yaw and the contact force (from the floor, given per frame).
 #pragma once
 
@@ -33,6 +35,8 @@ struct FusionConfig {
     double disagree_m = 0.15;        // force and markers farther apart than this disagree
     double marker_offset_m = 0.10;   // heel and toe markers: this far behind / ahead of the midpoint
     double marker_fresh_s = 0.03;    // markers this recent make the force estimate unneeded
+    double marker_trust_s = 0.5;     // for this long after the last markers a force estimate
+                                     // farther than disagree_m from the prediction is not used
     double contact_z_sigma_m = 0.01; // the force tracker's "in contact": z = 0 within this
 };
 const char* validate(const FusionConfig& c);
