@@ -22,6 +22,8 @@ const Verb kVerbs[] = {
     {"contacts", niw::cli::contacts, "force frames CSV -> contacts CSV t,id,x,y,force"},
     {"sim shoe", niw::cli::sim_shoe, "run the shoe firmware in simavr, emit its bytes"},
     {"sim floor", niw::cli::sim_floor, "people on the floor -> force frames (CSV or OSC/UDP) + truth"},
+    {"locate", niw::cli::locate, "pavement recording -> steps CSV t,x,y,row,col,line,level,score (time reversal)"},
+    {"sim pavement", niw::cli::sim_pavement, "footsteps on a slab -> footprint library, 8-channel walk WAV + truth"},
     // "dtw train" before "dtw": the first verb whose words match runs.
     {"dtw train", niw::cli::dtw_train, "gesture examples -> a template CSV with its threshold"},
     {"dtw", niw::cli::dtw_match, "SPRING matches of templates in a signal -> CSV template,start,end,cost"},

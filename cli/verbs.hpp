@@ -12,5 +12,7 @@ int dtw_match(int argc, char** argv);   // niw dtw
 int dtw_train(int argc, char** argv);   // niw dtw train
 int track(int argc, char** argv);       // niw track
 int navigate(int argc, char** argv);    // niw navigate
+int locate(int argc, char** argv);      // niw locate
+int sim_pavement(int argc, char** argv);  // niw sim pavement
 
 }  // namespace niw::cli

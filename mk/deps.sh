@@ -9,6 +9,8 @@ pkgs=(
   libsimavr-dev simavr gcc-avr avr-libc binutils-avr libelf-dev
   libfftw3-dev libeigen3-dev libsndfile1-dev
   liblo-tools socat zip gnuplot-nox
+  python3-numpy python3-scipy
+  jackd2 jack-tools
 )
 missing=()
 for p in "${pkgs[@]}"; do

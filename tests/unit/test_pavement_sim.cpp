@@ -1,0 +1,153 @@
+// The pavement simulator (dsp/include/niw/sim/pavement_slab.hpp, pavement_walk.hpp):
+// reproducible recordings, bending-wave dispersion, a reverberant but decaying slab, walks
+// that cross the boundary and pass beside the area, the nearest-tile rule; and, on its
+// data, the localizer putting steps outside the area on the nearest edge line (seed 6.2).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "niw/pavement/detector.hpp"
+#include "niw/pavement/library.hpp"
+#include "niw/pavement/localizer.hpp"
+#include "niw/sim/pavement_slab.hpp"
+#include "niw/sim/pavement_walk.hpp"
+
+using namespace niw::sim;
+
+namespace {
+
+const PavementArea kArea;
+constexpr double kRate = 8000.0;
+
+double energy(const std::vector<float>& x, double t0, double t1)
+{
+    double e = 0.0;
+    for (std::size_t i = static_cast<std::size_t>(t0 * kRate) * 8; i < static_cast<std::size_t>(t1 * kRate) * 8; ++i) e += x[i] * x[i];
+    return e;
+}
+
+Strike tap_at(double x, double y, double t = 0.2)
+{
+    Strike s;
+    s.t_s = t;
+    s.x_m = x;
+    s.y_m = y;
+    s.pulse = nominal_pulse(Shoe::hard);
+    return s;
+}
+
+}  // namespace
+
+TEST(PavementSim, SameSeedSameRecording)
+{
+    const auto sensors = seed_sensors(kArea);
+    const PavementSlab slab({}, sensors, kRate);
+    const Strike s = tap_at(1.0, 1.0);
+    const std::vector<float> a = render(slab, std::span<const Strike>(&s, 1), 1.0, {}, 3, 0);
+    const std::vector<float> b = render(slab, std::span<const Strike>(&s, 1), 1.0, {}, 3, 0);
+    const std::vector<float> c = render(slab, std::span<const Strike>(&s, 1), 1.0, {}, 4, 0);
+    EXPECT_EQ(a, b);
+    EXPECT_NE(a, c);
+    WalkParams w;
+    EXPECT_EQ(walk_steps(kArea, {}, w, 5).size(), 60u);
+    const auto s1 = walk_steps(kArea, {}, w, 5), s2 = walk_steps(kArea, {}, w, 5);
+    for (std::size_t i = 0; i < s1.size(); ++i) EXPECT_EQ(s1[i].x_m, s2[i].x_m);
+}
+
+TEST(PavementSim, BendingWavesAreDispersiveAndTheSlabRingsThenDecays)
+{
+    const auto sensors = seed_sensors(kArea);
+    ASSERT_EQ(sensors.size(), 8u);
+    for (const Point2& p : sensors) {
+        // Just beyond the boundary or beside line 1, about 2 m from the centre.
+        EXPECT_LT(p.y_m, kArea.tile_d());
+        EXPECT_NEAR(std::hypot(p.x_m - 1.25, p.y_m - 1.5), 2.0, 1e-9);
+        EXPECT_FALSE(kArea.inside(p.x_m, p.y_m));
+    }
+    const PavementSlab slab({}, sensors, kRate);
+    EXPECT_GT(slab.modes(), 300u);
+    // omega = k^2 sqrt(D / rho h): the phase speed grows as sqrt(f).
+    EXPECT_NEAR(slab.phase_speed_m_s(800.0) / slab.phase_speed_m_s(200.0), 2.0, 1e-12);
+    EXPECT_GT(slab.wavelength_m(200.0), 1.5);  // ~2 m: a few tiles
+    EXPECT_LT(slab.wavelength_m(200.0), 2.5);
+    const Strike s = tap_at(1.25, 1.5);
+    const std::vector<float> x = render(slab, std::span<const Strike>(&s, 1), 2.0, NoiseParams{0.0}, 1, 0);
+    EXPECT_EQ(energy(x, 0.0, 0.2), 0.0);  // nothing before the tap
+    const double early = energy(x, 0.2, 0.3), late = energy(x, 0.6, 0.7), gone = energy(x, 1.8, 2.0);
+    EXPECT_GT(late, 1e-4 * early);        // still ringing 0.4 s on: reverberant
+    EXPECT_LT(late, 1e-1 * early);
+    EXPECT_LT(gone, 1e-7 * early);        // and decayed (no click where a mode ends)
+}
+
+TEST(PavementSim, WalksCrossTheBoundaryAndPassBesideTheArea)
+{
+    WalkParams w;
+    w.steps = 200;
+    const auto steps = walk_steps(kArea, {}, w, 2);
+    int beyond = 0, beside = 0, behind = 0, inside = 0;
+    for (const StepTruth& s : steps) {
+        EXPECT_EQ(s.inside, kArea.inside(s.x_m, s.y_m));
+        int r, c;
+        kArea.nearest_tile(s.x_m, s.y_m, r, c);
+        EXPECT_EQ(s.row, r);
+        EXPECT_EQ(s.col, c);
+        beyond += s.y_m < 0;
+        behind += s.y_m > kArea.depth_m;
+        beside += (s.x_m < 0 || s.x_m > kArea.width_m) && s.y_m >= 0 && s.y_m <= kArea.depth_m;
+        inside += s.inside;
+    }
+    EXPECT_GT(beyond, 10);
+    EXPECT_GT(beside, 20);
+    EXPECT_GT(behind, 10);
+    EXPECT_GT(inside, 60);
+    for (std::size_t i = 1; i < steps.size(); ++i) EXPECT_GT(steps[i].t_s - steps[i - 1].t_s, 0.4);
+    int r, c;
+    kArea.nearest_tile(-0.3, 0.7, r, c);
+    EXPECT_EQ(r, 1);
+    EXPECT_EQ(c, 0);
+    kArea.nearest_tile(1.0, -0.2, r, c);
+    EXPECT_EQ(r, 0);
+    EXPECT_EQ(c, 1);
+    kArea.nearest_tile(3.0, 3.5, r, c);
+    EXPECT_EQ(r, 5);
+    EXPECT_EQ(c, 3);
+}
+
+TEST(PavementSim, StepsOutsideTheAreaLandOnTheNearestEdgeLine)
+{
+    // The footprint library from the simulator (a tap at each of the 35 corners), then
+    // single steps just outside: beyond the boundary, beside the area, behind line 6.
+    const auto sensors = seed_sensors(kArea);
+    const PavementSlab slab({}, sensors, kRate);
+    std::vector<niw::pavement::FootprintRecording> taps;
+    std::uint64_t stream = 1;
+    for (const Tap& t : corner_taps(kArea, {}, 1)) {
+        niw::pavement::FootprintRecording r;
+        r.file = "corner";
+        r.row = t.row, r.col = t.col;
+        r.x_m = kArea.corner(t.row, t.col).x_m, r.y_m = kArea.corner(t.row, t.col).y_m;
+        r.samples = render(slab, std::span<const Strike>(&t.strike, 1), 1.0, {}, 1, stream++);
+        taps.push_back(std::move(r));
+    }
+    const auto lib = niw::pavement::FootprintLibrary::from_recordings(kRate, 8, std::move(taps));
+    niw::pavement::Localizer loc(lib);
+    const Point2 outside[] = {{0.3, -0.25}, {1.2, -0.3}, {2.2, -0.2}, {-0.25, 0.75}, {2.75, 1.25}, {-0.2, 2.25}, {1.0, 3.25}};
+    for (const Point2& p : outside) {
+        Strike s = tap_at(p.x_m, p.y_m, 0.3);
+        s.pulse = nominal_pulse(Shoe::soft);
+        const std::vector<float> x = render(slab, std::span<const Strike>(&s, 1), 1.2, {}, 7, 0);
+        niw::pavement::StepDetector det(8, kRate, lib->config().detector);
+        det.process_interleaved(x);
+        det.finish();
+        const niw::pavement::StepWindow* w = det.front();
+        ASSERT_NE(w, nullptr);
+        const niw::pavement::StepEstimate e = loc.localise(w->samples);
+        int row, col;
+        kArea.nearest_tile(p.x_m, p.y_m, row, col);
+        EXPECT_EQ(e.row, row) << "step at " << p.x_m << ", " << p.y_m;
+        if (p.y_m < 0) {
+            EXPECT_EQ(e.level, 3) << "beyond the boundary: the highest level";
+        }
+    }
+}
