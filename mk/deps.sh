@@ -11,6 +11,7 @@ pkgs=(
   liblo-tools socat zip gnuplot-nox
   python3-numpy python3-scipy
   jackd2 jack-tools
+  guitarix-common libzita-convolver-dev
 )
 missing=()
 for p in "${pkgs[@]}"; do
