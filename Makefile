@@ -109,6 +109,11 @@ $(BUILD)/bench/%: bench/%.cpp $(CORE_LIB)
 	@mkdir -p $(@D)
 	$(CXX) $(CXXSTD) -O3 $(ARCH) $(INCLUDES) -o $@ $< $(CORE_LIB) -lbenchmark -lbenchmark_main $(CORE_LIBS)
 
+# bench/eq.cpp also runs zita-convolver (benchmark only: nothing else links it).
+$(BUILD)/bench/eq: bench/eq.cpp $(CORE_LIB)
+	@mkdir -p $(@D)
+	$(CXX) $(CXXSTD) -O3 $(ARCH) $(INCLUDES) -o $@ $< $(CORE_LIB) -lzita-convolver -lfftw3f -lbenchmark -lbenchmark_main $(CORE_LIBS)
+
 # libFuzzer targets, built with Debian's clang against the core sources.
 $(BUILD)/fuzz/%: tests/fuzz/%.cpp $(CORE_SRC)
 	@mkdir -p $(@D)

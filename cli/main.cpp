@@ -24,6 +24,8 @@ const Verb kVerbs[] = {
     {"sim floor", niw::cli::sim_floor, "people on the floor -> force frames (CSV or OSC/UDP) + truth"},
     {"locate", niw::cli::locate, "pavement recording -> steps CSV t,x,y,row,col,line,level,score (time reversal)"},
     {"sim pavement", niw::cli::sim_pavement, "footsteps on a slab -> footprint library, 8-channel walk WAV + truth"},
+    {"eq design", niw::cli::eq_design, "tile impulse response -> its compensation filter WAV (seed section 4)"},
+    {"sim tile", niw::cli::sim_tile, "a simulated vibrotactile tile's impulse response at a load -> WAV"},
     // "dtw train" before "dtw": the first verb whose words match runs.
     {"dtw train", niw::cli::dtw_train, "gesture examples -> a template CSV with its threshold"},
     {"dtw", niw::cli::dtw_match, "SPRING matches of templates in a signal -> CSV template,start,end,cost"},

@@ -14,5 +14,7 @@ int track(int argc, char** argv);       // niw track
 int navigate(int argc, char** argv);    // niw navigate
 int locate(int argc, char** argv);      // niw locate
 int sim_pavement(int argc, char** argv);  // niw sim pavement
+int eq_design(int argc, char** argv);    // niw eq design
+int sim_tile(int argc, char** argv);     // niw sim tile
 
 }  // namespace niw::cli

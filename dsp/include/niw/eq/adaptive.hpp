@@ -1,0 +1,56 @@
+// Gains that follow the tile and the user (seed section 4). LoadGainTable: the subband
+// gains measured (designed) at a few static loads of the tile; the load its own force
+// sensors measure picks and interpolates them. PresetTable: equaliser presets for known
+// users, keyed by their parameters (mass, contact area, ...); a new user gets an
+// interpolated preset.
+//
+// Interpolation is in the log-gain (dB) domain, so that halfway between +6 dB and -6 dB
+// is 0 dB. Loads: piecewise linear between the two nearest measured loads, held at the
+// ends. Users: inverse-distance weighting (Shepard, power 2) over every preset, distances
+// taken in parameters normalised by each parameter's range over the table (so kilograms
+// and square metres weigh alike); a user who matches a preset exactly gets that preset.
+#pragma once
+
+#include <span>
+#include <vector>
+
+namespace niw::eq {
+
+class LoadGainTable {
+public:
+    // Adds the gains measured at a load (N). Throws std::invalid_argument (a load that is
+    // negative, not finite or already in the table; gains of another length than the
+    // first entry's, or not finite and > 0) and leaves the table as it was.
+    void add(double load_n, std::span<const double> gains);
+    // The gains at a load (out.size() == bands()); no allocation. Throws
+    // std::invalid_argument when the table is empty, the load not finite or out has the
+    // wrong size.
+    void gains_at(double load_n, std::span<double> out) const;
+    std::size_t bands() const { return bands_; }
+    std::size_t size() const { return loads_.size(); }
+    std::span<const double> loads() const { return loads_; }
+
+private:
+    std::size_t bands_ = 0;
+    std::vector<double> loads_;           // ascending
+    std::vector<std::vector<double>> db_; // per load, per band
+};
+
+class PresetTable {
+public:
+    // A known user's parameters and preset. Throws std::invalid_argument (a parameter
+    // count or band count unlike the first entry's; not finite; gains not > 0).
+    void add(std::span<const double> params, std::span<const double> gains);
+    // The preset for a user (out.size() == bands()). Throws std::invalid_argument.
+    void preset_for(std::span<const double> params, std::span<double> out) const;
+    std::size_t bands() const { return bands_; }
+    std::size_t parameters() const { return params_; }
+    std::size_t size() const { return keys_.size(); }
+
+private:
+    std::size_t bands_ = 0, params_ = 0;
+    std::vector<std::vector<double>> keys_, db_;
+    std::vector<double> lo_, hi_;  // each parameter's range over the table
+};
+
+}  // namespace niw::eq
