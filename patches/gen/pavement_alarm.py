@@ -7,49 +7,25 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from pdpatch import Canvas  # noqa: E402
+from pdpatch import Canvas, ports_settings  # noqa: E402
 
 LINES, COLS = 6, 4         # the seed's monitored area: 6 lines of tiles, 4 columns
 MX, MY, CW, CH = 640, 330, 60, 40
 
 # ---------------------------------------------------------------- settings (subpatch)
-s = Canvas("#N canvas 80 80 900 500 settings 0;")
-s.text(10, 10, "the footprint library (pavement-alarm-footprints DIR) and where the OSC goes "
-       "(the abstraction's argument 1 = port on localhost \\, default 9002 \\, or "
-       "pavement-alarm-osc HOST PORT). Each change prints one line.", 100)
-lb = s.obj(10, 70, "loadbang")
-tb = s.obj(10, 95, "t b b")
-none = s.msg(10, 185, "no footprints yet: send pavement-alarm-footprints DIR")
-rf = s.obj(200, 125, "r pavement-alarm-footprints")
-lf = s.obj(200, 155, "list")
-mf = s.msg(200, 185, "footprints \\$1")
-sf = s.obj(200, 215, "s \\$0-trloc")
-pr = s.obj(10, 420, "print pavement-alarm")
-s.wire(lb, 0, tb)
-s.wire(tb, 1, none)
-s.wire(none, 0, pr)
+# where the OSC goes (the abstraction's argument 1 = port on localhost, default 9002, or
+# pavement-alarm-osc HOST PORT), and the footprint library (pavement-alarm-footprints DIR)
+s = ports_settings("pavement-alarm", None, None,
+                   [(1, 9002, "pavement-alarm-osc", "\\$0-osc", "/niw/pavement/step and /niw/pavement/alarm")])
+lb = s.obj(10, 300, "loadbang")
+none = s.msg(10, 330, "no footprints yet: send pavement-alarm-footprints DIR")
+rf = s.obj(10, 370, "r pavement-alarm-footprints")
+lf = s.obj(10, 395, "list")
+mf = s.msg(10, 420, "footprints \\$1")
+sf = s.obj(10, 450, "s \\$0-trloc")
+s.chain(lb, none)
+s.wire(none, 0, s.pr)
 s.chain(rf, lf, mf, sf)
-a2 = s.obj(450, 130, "f \\$1")
-z = s.obj(450, 155, "sel 0")
-d = s.msg(450, 185, "9002")
-lh = s.msg(450, 210, "localhost \\$1")
-ro = s.obj(600, 210, "r pavement-alarm-osc")
-ls = s.obj(450, 240, "list")
-t3 = s.obj(450, 265, "t a a b")
-cn = s.msg(450, 320, "connect \\$1 \\$2")
-dc = s.msg(580, 295, "disconnect")
-pm = s.msg(490, 350, "/niw/pavement/step and /niw/pavement/alarm to \\$1:\\$2")
-so = s.obj(450, 400, "s \\$0-osc")
-s.wire(tb, 0, a2)
-s.chain(a2, z, d, lh, ls, t3)
-s.wire(z, 1, lh)
-s.wire(ro, 0, ls)
-s.wire(t3, 2, dc)
-s.wire(t3, 1, pm)
-s.wire(t3, 0, cn)
-s.wire(cn, 0, so)
-s.wire(dc, 0, so)
-s.wire(pm, 0, pr)
 settings = s
 
 # ---------------------------------------------------------------- the warning sound

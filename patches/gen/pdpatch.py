@@ -91,7 +91,7 @@ def pressure_map_driver(s, frames):
 
 def ports_settings(name, listen_default, listen_what, connections):
     """The `settings` subpatch of a server patch NAME.pd: the UDP port it listens on
-    (abstraction argument 1 or listen_default; receiver NAME-listen) -> $0-listen, the
+    (abstraction argument 1 or listen_default, None: none; receiver NAME-listen) -> $0-listen, the
     [netsend] targets in `connections` as (argument, default port, receiver, send name,
     label) -> connect/disconnect to the send name, and NAME-rate -> $0-rate. Every change
     prints one line on [print NAME]."""
@@ -99,24 +99,27 @@ def ports_settings(name, listen_default, listen_what, connections):
     s.text(10, 10, "ports: the abstraction's arguments (0 or none = the default) \\, then the "
            f"{name}-* receivers. Each change prints one line.", 100)
     lb = s.obj(10, 50, "loadbang")
-    n = 1 + len(connections)
+    listens = listen_default is not None
+    n = int(listens) + len(connections)
     tb = s.obj(10, 80, "t" + " b" * n)
-    a1 = s.obj(10, 120, "f \\$1")
-    s1 = s.obj(10, 145, "sel 0")
-    d1 = s.msg(10, 170, f"{listen_default}")
-    rl = s.obj(80, 170, f"r {name}-listen")
-    ml = s.msg(10, 210, "listen \\$1")
-    sl = s.obj(10, 240, "s \\$0-listen")
-    pl = s.msg(120, 210, f"listening on port \\$1 for {listen_what}")
+    if listens:
+        a1 = s.obj(10, 120, "f \\$1")
+        s1 = s.obj(10, 145, "sel 0")
+        d1 = s.msg(10, 170, f"{listen_default}")
+        rl = s.obj(80, 170, f"r {name}-listen")
+        ml = s.msg(10, 210, "listen \\$1")
+        sl = s.obj(10, 240, "s \\$0-listen")
+        pl = s.msg(120, 210, f"listening on port \\$1 for {listen_what}")
     pr = s.obj(120, 500, f"print {name}")
     s.wire(lb, 0, tb)
-    s.wire(tb, n - 1, a1)
-    s.chain(a1, s1, d1, ml, sl)
-    s.wire(s1, 1, ml)
-    s.wire(rl, 0, ml)
-    for src in (s1, d1, rl):
-        s.wire(src, 1 if src == s1 else 0, pl)
-    s.wire(pl, 0, pr)
+    if listens:
+        s.wire(tb, n - 1, a1)
+        s.chain(a1, s1, d1, ml, sl)
+        s.wire(s1, 1, ml)
+        s.wire(rl, 0, ml)
+        for src in (s1, d1, rl):
+            s.wire(src, 1 if src == s1 else 0, pl)
+        s.wire(pl, 0, pr)
     for k, (argn, default_port, receiver, send, label) in enumerate(connections):
         # the abstraction argument or the default port on localhost, and a receiver
         # HOST PORT that reconnects (disconnect first)
@@ -132,7 +135,7 @@ def ports_settings(name, listen_default, listen_what, connections):
         disc = s.msg(x + 120, 280, "disconnect")
         p = s.msg(x + 40, 340, f"{label} to \\$1:\\$2")
         out = s.obj(x, 400, f"s {send}")
-        s.wire(tb, n - 2 - k, a)
+        s.wire(tb, n - 1 - int(listens) - k, a)
         s.chain(a, z, d, m, lst, t)
         s.wire(z, 1, m)
         s.wire(r, 0, lst)
@@ -146,6 +149,7 @@ def ports_settings(name, listen_default, listen_what, connections):
     mr = s.msg(10, 325, "rate \\$1")
     sr = s.obj(10, 350, "s \\$0-rate")
     s.chain(rr, mr, sr)
+    s.pr = pr  # the [print NAME] box, for more lines
     return s
 
 
