@@ -1,6 +1,8 @@
 // FFTW at design time (fft.hpp).
 #include "fft.hpp"
 
+#include "niw/io/fftw_lock.hpp"
+
 #include <fftw3.h>
 
 #include <algorithm>
@@ -12,11 +14,7 @@ namespace niw::eq::detail {
 
 namespace {
 
-std::mutex& planner()
-{
-    static std::mutex m;
-    return m;
-}
+std::mutex& planner() { return niw::io::fftw_planner_mutex(); }
 
 struct Buffers {
     double* real = nullptr;

@@ -1,16 +1,14 @@
 // FFTW plans and buffers (fft.hpp).
 #include "fft.hpp"
 
+#include "niw/io/fftw_lock.hpp"
+
 #include <algorithm>
 #include <new>
 
 namespace niw::pavement::fft {
 
-std::mutex& planner_mutex()
-{
-    static std::mutex m;
-    return m;
-}
+std::mutex& planner_mutex() { return niw::io::fftw_planner_mutex(); }
 
 std::size_t good_size(std::size_t n)
 {
