@@ -114,11 +114,18 @@ $(BUILD)/bench/eq: bench/eq.cpp $(CORE_LIB)
 	@mkdir -p $(@D)
 	$(CXX) $(CXXSTD) -O3 $(ARCH) $(INCLUDES) -o $@ $< $(CORE_LIB) -lzita-convolver -lfftw3f -lbenchmark -lbenchmark_main $(CORE_LIBS)
 
-# libFuzzer targets, built with Debian's clang against the core sources.
-$(BUILD)/fuzz/%: tests/fuzz/%.cpp $(CORE_SRC)
+# libFuzzer targets, built with Debian's clang: the core compiled once with the fuzzer's
+# instrumentation (build/fuzzobj), each target linked against it.
+FUZZ_FLAGS := $(CXXSTD) -O1 -g $(ARCH) $(INCLUDES) -MMD -MP
+FUZZ_OBJ  := $(CORE_SRC:%.cpp=$(BUILD)/fuzzobj/%.o)
+
+$(BUILD)/fuzzobj/%.o: %.cpp
 	@mkdir -p $(@D)
-	$(CLANGXX) $(CXXSTD) -O1 -g $(ARCH) $(INCLUDES) -fsanitize=fuzzer,address,undefined \
-	  -o $@ $< $(CORE_SRC) $(CORE_LIBS)
+	$(CLANGXX) $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link,address,undefined -c $< -o $@
+
+$(BUILD)/fuzz/%: tests/fuzz/%.cpp $(FUZZ_OBJ)
+	@mkdir -p $(@D)
+	$(CLANGXX) $(FUZZ_FLAGS) -fsanitize=fuzzer,address,undefined -o $@ $< $(FUZZ_OBJ) $(CORE_LIBS)
 
 fuzzers: $(FUZZERS)
 
