@@ -1,7 +1,11 @@
 // Particle-updates per second of the SIR foot tracker (niw/track/sir.hpp): one update is
 // one particle weighted (H and S), resampled, propagated and roughened for one frame.
 // Frames of a simulated walk at 20 Hz with 1%-of-body-weight sensor noise; the faithful
-// filter and the improved one (SirConfig::improved()).
+// filter, the improved one (SirConfig::improved(): the gait model, rolling sole and tile
+// likelihood), and improvements 1-8 alone (as niw track --improved sets them today).
+// Measured on a shared 2-core machine (CPU time): faithful 2.1-2.4 M/s, improved() 4.6-5.0
+// M/s (10,000 particles: 2.2 ms a frame, a fifth of a core at 100 Hz), improvements 1-8
+// 3.3-3.7 M/s. The issue's 10 M/s is not reached (see the report of issue 4).
 #include <benchmark/benchmark.h>
 
 #include <vector>
@@ -27,8 +31,11 @@ void BM_SirUpdate(benchmark::State& state)
         frames.push_back(frame);
     }
     niw::track::SirConfig c = state.range(1) ? niw::track::SirConfig::improved() : niw::track::SirConfig{};
+    if (state.range(1) == 2) {  // improvements 1-8: no gait model
+        c.gait_model = c.rolling_sole = c.tile_likelihood = c.label_groups = false;
+        c.landing_proposal = 0.0;
+    }
     c.particles = static_cast<int>(state.range(0));
-    c.footprint = state.range(1) == 2;
     niw::track::SirTracker tracker(g, c);
     double t = 0.0;
     std::size_t k = 0;
@@ -42,8 +49,7 @@ void BM_SirUpdate(benchmark::State& state)
     state.counters["particle_updates_per_s"] =
         benchmark::Counter(static_cast<double>(state.iterations()) * c.particles, benchmark::Counter::kIsRate);
 }
-// Second argument: 0 the faithful filter, 1 SirConfig::improved(), 2 that with the
-// extended footprint.
+// Second argument: 0 the faithful filter, 1 SirConfig::improved(), 2 improvements 1-8.
 BENCHMARK(BM_SirUpdate)->ArgNames({"particles", "improved"})->ArgsProduct({{200, 1000, 10000}, {0, 1, 2}});
 
 }  // namespace

@@ -45,7 +45,7 @@ noise 0.3048 cm and 0.003048 rad, gamma 0.9, alpha 0.55, delta 0.55.
                       left/right labelling accuracy and contact-state accuracy to stderr;
                       scored are the frames with the walker on the floor (a true foot in
                       contact); frames with nobody on it are counted apart
-  --particles N       number of particles (default 200)
+  --particles N       number of particles (default 200; 5000 with --improved)
   --seed S            random seed (default 1); the same seed gives the same output
   --heading RAD       heading of the starting pose (default 0: walking towards +x)
   --drift-sigma M     sigma_u = sigma_v of the swing foot's drift noise, metres per step
@@ -55,9 +55,12 @@ noise 0.3048 cm and 0.003048 rad, gamma 0.9, alpha 0.55, delta 0.55.
   --literal-gamma     Gamma exactly as printed in the seed (see niw/track/sir.hpp)
   --inverse-distance  corner forces by the seed's inverse-distance formula instead of
                       the tile's static equilibrium
-  --improved          every improvement on the seed (issue 4; niw/track/sir.hpp): the
-                      switches below with --power 50 --reading-floor 2 --mean
-                      --restart 0.5 --exit-step; options after it
+  --improved          the improved filter, SirConfig::improved() (issue 4; niw/track/
+                      sir.hpp): a walking cycle with a heel-to-toe rolling sole, a
+                      likelihood on each tile's force and moments with the two loads
+                      solved per particle, landings proposed where load appears, both
+                      readings of which foot came first kept alive, on top of the earlier
+                      switches below; 5000 particles unless --particles; options after it
                       change its settings
   --gait              gait-aware swing: a foot in the air moves towards its landing, one
                       step (0.65 m) ahead of the foot on the floor along the heading
@@ -101,31 +104,27 @@ struct Options {
     track::InitialPose init;
     std::string in, out, truth;
     std::string plot;  // --plot: Figure 3.7 into this PNG
+    bool particles_given = false;
     bool compare = false;
     bool filter = false;  // --filter: the data server's filters first
 };
 
-// The improvements' settings (niw/track/sir.hpp) from SirConfig::improved(), or the seed's.
-void set_improvements(track::SirConfig& c, bool on)
+// The improved filter (SirConfig::improved()) or the seed's (SirConfig{}), keeping the run's
+// seed and first step, and the particle count when --particles gave one.
+void set_improvements(track::SirConfig& c, bool on, bool keep_particles)
 {
-    const track::SirConfig s = on ? track::SirConfig::improved() : track::SirConfig{};
-    c.gait_swing = s.gait_swing;
-    c.log_weights = s.log_weights;
-    c.systematic_resampling = s.systematic_resampling;
-    c.kinematic_limits = s.kinematic_limits;
-    c.likelihood_power = s.likelihood_power;
-    c.reading_floor_n = s.reading_floor_n;
-    c.mean_estimate = s.mean_estimate;
-    c.restart_after_s = s.restart_after_s;
-    c.footprint = s.footprint;
-    c.contact_stay = s.contact_stay;
-    c.exit_step = s.exit_step;
+    const track::SirConfig keep = c;
+    c = on ? track::SirConfig::improved() : track::SirConfig{};
+    c.seed = keep.seed;
+    c.default_dt_s = keep.default_dt_s;
+    if (keep_particles) c.particles = keep.particles;
 }
 
 bool any_improvement(const track::SirConfig& c)
 {
     return c.gait_swing || c.log_weights || c.systematic_resampling || c.kinematic_limits || c.likelihood_power != 1.0 ||
-           c.reading_floor_n != 0.0 || c.mean_estimate || c.restart_after_s != 0.0 || c.footprint || c.contact_stay != 0.0 || c.exit_step;
+           c.reading_floor_n != 0.0 || c.mean_estimate || c.restart_after_s != 0.0 || c.footprint || c.contact_stay != 0.0 ||
+           c.exit_step || c.gait_model || c.rolling_sole || c.tile_likelihood || c.landing_proposal != 0.0 || c.label_groups;
 }
 
 Options parse(int argc, char** argv)
@@ -139,6 +138,7 @@ Options parse(int argc, char** argv)
             const long n = parse_integer("--particles", v);
             if (n < 1 || n > 10'000'000) throw UsageError{"--particles: '" + v + "' is not 1 to 10000000"};
             o.sir.particles = static_cast<int>(n);
+            o.particles_given = true;
         } else if (take_option(argc, argv, i, "--seed", v)) {
             const long n = parse_integer("--seed", v);
             if (n < 0) throw UsageError{"--seed: '" + v + "' is negative"};
@@ -183,7 +183,7 @@ Options parse(int argc, char** argv)
         } else if (a == "--mean") {
             o.sir.mean_estimate = true;
         } else if (a == "--improved") {
-            set_improvements(o.sir, true);
+            set_improvements(o.sir, true, o.particles_given);
         } else if (a == "--gait") {
             o.sir.gait_swing = true;
         } else if (a == "--log-weights") {
@@ -524,8 +524,8 @@ int track(int argc, char** argv)
         } else {
             // The other filter: the same options with the improvements off, or all on.
             track::SirConfig faithful = run.sir, better = run.sir;
-            set_improvements(faithful, false);
-            set_improvements(better, true);
+            set_improvements(faithful, false, o.particles_given);
+            set_improvements(better, true, o.particles_given);
             long other_skipped = 0;
             const std::vector<FeetRow> other = run_filter(g, improved ? faithful : better, init, times, frames, other_skipped);
             const Scores s[2] = {score(improved ? other : est, truth, rate), score(improved ? est : other, truth, rate)};

@@ -47,13 +47,13 @@ const char* validate(const SirConfig& c)
     if (!(c.alpha >= 0.0 && c.alpha <= 1.0)) return "alpha: not in [0, 1]";
     if (!(c.delta >= 0.0 && c.delta <= 1.0)) return "delta: not in [0, 1]";
     if (!nonnegative_finite(c.body_weight_n)) return "body weight: not a finite force >= 0";
-    if (!nonnegative_finite(c.start_force_n)) return "start force: not a finite force >= 0";
+    if (!nonnegative_finite(c.start_force_n) || !nonnegative_finite(c.start_tile_n)) return "start force: not a finite force >= 0";
     if (!positive_finite(c.default_dt_s)) return "default dt: not a positive time";
     if (!std::isfinite(c.step_length_m) || !std::isfinite(c.step_width_m)) return "step length or width: not finite";
     if (!positive_finite(c.swing_time_s)) return "swing time: not a positive time";
     if (!nonnegative_finite(c.swing_sigma_m)) return "swing noise: not a finite sigma >= 0";
     if (!nonnegative_finite(c.restart_after_s)) return "restart time: not a finite time >= 0";
-    if (!positive_finite(c.likelihood_power)) return "likelihood power: not a positive number";
+    if (!positive_finite(c.likelihood_power) || !positive_finite(c.tile_power)) return "likelihood power: not a positive number";
     if (!nonnegative_finite(c.reading_floor_n)) return "reading floor: not a finite force >= 0";
     if (!(c.ess_fraction > 0.0 && c.ess_fraction <= 1.0)) return "ess fraction: not in (0, 1]";
     if (!positive_finite(c.max_reach_m) || !positive_finite(c.limit_sigma_m)) return "kinematic limits: bad reach or sigma";
@@ -62,6 +62,31 @@ const char* validate(const SirConfig& c)
     if (!positive_finite(c.sole_length_m) || !nonnegative_finite(c.sole_width_m)) return "sole: bad length or width";
     if (c.sole_samples < 1 || c.sole_samples > SirConfig::kMaxSoleSamples) return "sole samples: not 1 to 8";
     if (!(c.contact_stay >= 0.0 && c.contact_stay <= 1.0)) return "contact stay: not in [0, 1]";
+    if (c.gait_model && !c.log_weights) return "gait model: needs log weights";
+    if (!positive_finite(c.stance_time_s) || !nonnegative_finite(c.stance_time_sigma_s)) return "stance time: bad mean or sigma";
+    if (!positive_finite(c.swing_duration_s) || !nonnegative_finite(c.swing_duration_sigma_s)) return "swing duration: bad mean or sigma";
+    if (!(c.stand_share >= 0.0 && c.stand_share <= 1.0)) return "stand share: not in [0, 1]";
+    if (!nonnegative_finite(c.stand_liftoff_per_s)) return "stand lift-off rate: not a finite rate >= 0";
+    if (!std::isfinite(c.toe_out_rad) || !nonnegative_finite(c.toe_out_sigma_rad)) return "toe-out: not finite";
+    if (!positive_finite(c.step_length_sigma_m) || !positive_finite(c.step_width_sigma_m) ||
+        !nonnegative_finite(c.step_heading_sigma_rad))
+        return "step noise: not a positive sigma";
+    if (!(c.turn_share >= 0.0 && c.turn_share <= 1.0)) return "turn share: not in [0, 1]";
+    if (!positive_finite(c.turn_sigma_m) || !nonnegative_finite(c.turn_heading_sigma_rad)) return "turn noise: not a positive sigma";
+    if (!nonnegative_finite(c.stance_roughen_m) || !nonnegative_finite(c.stance_roughen_rad) || !positive_finite(c.stance_roughen_time_s))
+        return "stance roughening: not a finite sigma >= 0";
+    if (!positive_finite(c.tile_sigma_n) || !nonnegative_finite(c.tile_kappa) || !nonnegative_finite(c.tile_model_m))
+        return "tile likelihood: bad sigma or model error";
+    if (!nonnegative_finite(c.min_load_n)) return "minimum load: not a finite force >= 0";
+    if (!positive_finite(c.load_cap) || !nonnegative_finite(c.typical_body_n) || !nonnegative_finite(c.load_prior_sigma))
+        return "load cap: bad factor or body weight";
+    if (!(c.landing_proposal >= 0.0 && c.landing_proposal <= 1.0)) return "landing proposal: not in [0, 1]";
+    if (c.landing_proposal > 0.0 && !c.gait_model) return "landing proposal: needs the gait model";
+    if (!positive_finite(c.proposal_sigma_m)) return "proposal sigma: not a positive length";
+    if (!nonnegative_finite(c.anneal_s) || !nonnegative_finite(c.label_flip_per_s)) return "anneal or label flip: not finite >= 0";
+    if (!(c.group_drop > 0.0 && c.group_drop < 0.5)) return "group drop: not in (0, 0.5)";
+    if (!nonnegative_finite(c.error_time_s)) return "error time: not finite >= 0";
+    if (!nonnegative_finite(c.entry_heading_sigma_rad)) return "entry heading sigma: not finite >= 0";
     return nullptr;
 }
 
@@ -76,7 +101,23 @@ SirConfig SirConfig::improved()
     c.reading_floor_n = 2.0;
     c.mean_estimate = true;
     c.restart_after_s = 0.5;
-    c.exit_step = true;
+    c.exit_step = true;  // (1 and 8 are superseded by the gait model: on for the CLI's copy)
+    c.particles = 5000;
+    c.gait_model = true;
+    c.rolling_sole = true;
+    c.tile_likelihood = true;
+    c.tile_power = 0.5;
+    c.step_length_m = 0.6;
+    c.landing_proposal = 0.3;
+    c.proposal_sigma_m = 0.015;
+    c.min_apart_m = 0.12;
+    c.anneal_s = 0.5;
+    c.label_groups = true;
+    c.group_drop = 1e-8;
+    c.entry_heading_sigma_rad = 0.2;
+    c.load_prior_sigma = 0.3;
+    c.start_tile_n = 30.0;
+    c.error_time_s = 0.05;
     return c;
 }
 
@@ -95,6 +136,7 @@ const char* describe(FrameStatus s)
 SirTracker::SirTracker(const floor::Geometry& g, const SirConfig& c, const InitialPose& init)
     : g_(g), config_(c), init_(init), rng_(c.seed)
 {
+    fast_.seed(c.seed);
     if (!g.valid()) throw std::invalid_argument("SirTracker: invalid floor geometry");
     if (const char* why = validate(c)) throw std::invalid_argument(std::string("SirTracker: ") + why);
     const int n = c.particles, m = g.sensors();
@@ -108,6 +150,17 @@ SirTracker::SirTracker(const floor::Geometry& g, const SirConfig& c, const Initi
     zero_term_.setZero(m);
     sensor_pos_.resize(static_cast<std::size_t>(m));
     for (int i = 0; i < m; ++i) sensor_pos_[static_cast<std::size_t>(i)] = g.sensor_position(i);
+    if (uses_aux()) {
+        aux_.setZero(kAuxRows, n);
+        aux_scratch_.setZero(kAuxRows, n);
+        correction_.setZero(n);
+        tile_obs_.setZero(5, g.tiles());
+        tile_prev_f_.setZero(g.tiles());
+        gain_cumulative_.setZero(g.tiles());
+        gain_x_.setZero(g.tiles());
+        gain_y_.setZero(g.tiles());
+        gain_tiles_.assign(static_cast<std::size_t>(g.tiles()), 0);
+    }
 }
 
 void SirTracker::reset()
@@ -115,6 +168,7 @@ void SirTracker::reset()
     rng_.seed(config_.seed);
     normal_.reset();
     uniform_.reset();
+    fast_.seed(config_.seed);
     x_.setZero();
     std::fill(beta_.begin(), beta_.end(), 0);
     estimate_ = Estimate{};
@@ -122,10 +176,20 @@ void SirTracker::reset()
     restarted_ = false;
     empty_s_ = 0.0;
     last_t_ = 0.0;
+    if (uses_aux()) aux_.setZero(), correction_.setZero();
+    have_prev_tiles_ = false;
+    gain_count_ = 0;
+    body_seen_n_ = 0.0;
+    body_n_est_ = 0.0;
 }
 
 void SirTracker::initialise(std::span<const float> frame)
 {
+    if (config_.gait_model) {
+        initialise_gait(frame);
+        return;
+    }
+    if (uses_aux()) aux_.setZero();
     double mx = init_.x_m, my = init_.y_m;
     if (init_.from_first_frame) {
         double f = 0.0, sx = 0.0, sy = 0.0;
@@ -160,17 +224,41 @@ double SirTracker::log_prior(int p) const
 {
     const double dx = x_(0, p) - x_(kFootRows + 0, p), dy = x_(1, p) - x_(kFootRows + 1, p);
     const double width = std::hypot(dx, dy);
-    const double angle = std::abs(wrap_angle(x_(2, p) - x_(kFootRows + 2, p)));
+    double angle;
+    if (config_.gait_model) {  // (a quicker wrap, as in sir_gait.cpp)
+        const double v = x_(2, p) - x_(kFootRows + 2, p), pi = std::numbers::pi;
+        angle = std::abs(v >= -pi && v <= pi ? v : v - 2.0 * pi * std::nearbyint(v * (0.5 / pi)));
+    } else {
+        angle = std::abs(wrap_angle(x_(2, p) - x_(kFootRows + 2, p)));
+    }
     const double zs = (width - config_.stance_mean_m) / config_.stance_sigma_m;
     const double za = (angle - config_.angle_mean_rad) / config_.angle_sigma_rad;
     double q = zs * zs + za * za;
     if (config_.kinematic_limits) {
-        const double h = walker_heading(x_, p);
+        // (with the gait model the heading the walker took at the last step)
+        const double h = config_.gait_model ? aux_(kAuxHeading, p) : walker_heading(x_, p);
         const double lateral = -std::sin(h) * dx + std::cos(h) * dy;  // left's offset to the left of right
         double out = std::max(0.0, width - config_.max_reach_m);
         out = std::hypot(out, std::max(0.0, config_.min_width_m - lateral));
         out = std::hypot(out, std::max(0.0, lateral - config_.max_width_m));
         q += (out / config_.limit_sigma_m) * (out / config_.limit_sigma_m);
+        const double close = std::max(0.0, config_.min_apart_m - width);  // the soles overlap
+        q += (close / 0.01) * (close / 0.01);
+    }
+    if (config_.gait_model && config_.toe_out_sigma_rad > 0.0) {
+        const auto wrap = [](double v) {  // (quicker than std::remainder; v is near [-pi, pi])
+            constexpr double pi = std::numbers::pi;
+            return v >= -pi && v <= pi ? v : v - 2.0 * pi * std::nearbyint(v * (0.5 / pi));
+        };
+        // The foot put down last points along the walker's heading, turned out by
+        // toe_out_rad (the one before may still point the way the walker turned from).
+        const std::uint8_t beta = beta_[static_cast<std::size_t>(p)];
+        const int last = beta == 3 ? (aux_(0, p) <= aux_(kAuxFoot, p) ? 0 : 1) : (beta & 1u ? 0 : 1);
+        for (int foot = 0; foot < 2; ++foot) {
+            if (!(beta & (1u << foot)) || foot != last) continue;
+            const double d = wrap(x_(foot * kFootRows + 2, p) - aux_(kAuxHeading, p) - (foot ? -1.0 : 1.0) * config_.toe_out_rad);
+            q += (d / config_.toe_out_sigma_rad) * (d / config_.toe_out_sigma_rad);
+        }
     }
     return -0.5 * q;
 }
@@ -214,6 +302,29 @@ double SirTracker::similarity(int p, double body_n) const
         for (int k = 0; k < count; ++k) {
             at[k] = {sx[k] / load[k], sy[k] / load[k]};
             load[k] *= body_n / on_floor;
+        }
+    } else if (config_.rolling_sole) {
+        // The rolling sole of each foot in contact: per touched tile its load and centroid,
+        // body_n shared among the feet's weight on the floor.
+        double sx[kMaxTiles], sy[kMaxTiles], on = 0.0;
+        double px[16], py[16], pw[16];
+        for (int foot = 0; foot < 2; ++foot) {
+            const int n = sole_points(p, foot, px, py, pw);
+            for (int i = 0; i < n; ++i) {
+                const int tile = g_.tile_at({px[i], py[i]});
+                if (tile < 0) continue;
+                on += pw[i];
+                int k = 0;
+                while (k < count && tiles[k] != tile) ++k;
+                if (k == count) tiles[count] = tile, load[count] = 0.0, sx[count] = sy[count] = 0.0, ++count;
+                load[k] += pw[i];
+                sx[k] += pw[i] * px[i];
+                sy[k] += pw[i] * py[i];
+            }
+        }
+        for (int k = 0; k < count; ++k) {
+            at[k] = {sx[k] / load[k], sy[k] / load[k]};
+            load[k] *= body_n / on;
         }
     } else {
     // H: one centroid per touched tile (two feet on one tile share it, at their mean).
@@ -275,7 +386,11 @@ void SirTracker::propagate(double dt)
         // Figure 3.5: no change with probability delta, else one foot's contact flips.
         std::uint8_t& beta = beta_[static_cast<std::size_t>(p)];
         const double u = uniform_(rng_);
+        const std::uint8_t was = beta;
         if (u >= stay) beta ^= u < stay + (1.0 - stay) / 2.0 ? 1u : 2u;
+        if (uses_aux())  // the time in each foot's contact state (for the rolling sole)
+            for (int foot = 0; foot < 2; ++foot)
+                aux_(foot * kAuxFoot, p) = ((was ^ beta) >> foot) & 1u ? 0.0 : aux_(foot * kAuxFoot, p) + dt;
         for (int foot = 0; foot < 2; ++foot) {
             const int o = foot * kFootRows;
             auto pose = x_.block<3, 1>(o, p);
@@ -345,9 +460,11 @@ void SirTracker::resample()
         }
         scratch_.col(p) = x_.col(k);
         beta_scratch_[static_cast<std::size_t>(p)] = beta_[static_cast<std::size_t>(k)];
+        if (aux_.size()) aux_scratch_.col(p) = aux_.col(k);
     }
     x_.swap(scratch_);
     beta_.swap(beta_scratch_);
+    if (aux_.size()) aux_.swap(aux_scratch_);
 }
 
 void SirTracker::resample_systematic()
@@ -362,9 +479,11 @@ void SirTracker::resample_systematic()
         while (k < n - 1 && cumulative_(k) <= target) ++k;
         scratch_.col(p) = x_.col(k);
         beta_scratch_[static_cast<std::size_t>(p)] = beta_[static_cast<std::size_t>(k)];
+        if (aux_.size()) aux_scratch_.col(p) = aux_.col(k);
     }
     x_.swap(scratch_);
     beta_.swap(beta_scratch_);
+    if (aux_.size()) aux_.swap(aux_scratch_);
     w_.setConstant(config_.log_weights ? 0.0 : 1.0);
 }
 
@@ -380,8 +499,16 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
         z_(static_cast<Eigen::Index>(i)) = v > config_.reading_floor_n ? v : 0.0;
     }
     if ((started_ || restarted_) && !(t_s > last_t_)) return FrameStatus::time_backwards;
+    const bool tiles = config_.tile_likelihood || config_.gait_model;
+    frame_dt_ = started_ ? t_s - last_t_ : config_.default_dt_s;
+    if (tiles) prepare_tiles(frame);
+    // The walker is on the floor: start_force_n in all, or (gait model, start_tile_n > 0)
+    // that much on one tile: a walker's first toes.
+    bool loaded = total >= config_.start_force_n;
+    if (config_.gait_model && config_.start_tile_n > 0.0)
+        for (int t = 0; t < g_.tiles() && !loaded; ++t) loaded = tile_obs_(0, t) >= config_.start_tile_n;
     if (started_ && config_.restart_after_s > 0.0) {
-        empty_s_ = total < config_.start_force_n ? empty_s_ + (t_s - last_t_) : 0.0;
+        empty_s_ = !loaded ? empty_s_ + (t_s - last_t_) : 0.0;
         if (empty_s_ >= config_.restart_after_s) {  // the walker has left: start afresh
             started_ = false;
             restarted_ = true;
@@ -390,14 +517,27 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
     }
     if (!started_ && restarted_) last_t_ = t_s;
     const double dt = started_ ? t_s - last_t_ : config_.default_dt_s;
+    if (uses_aux()) correction_.setZero();
     if (!started_) {
-        if (!(total >= config_.start_force_n)) return FrameStatus::waiting;
+        if (!loaded) return FrameStatus::waiting;
         initialise(frame);
         w_.setConstant(config_.log_weights ? 0.0 : 1.0);
         started_ = true;
+        since_start_s_ = 0.0;
     } else {
-        empty_floor_ = total < config_.start_force_n;
-        propagate(dt);
+        since_start_s_ += dt;
+        empty_floor_ = !loaded;
+        if (config_.gait_model) {
+            // A long gap (missing frames) is walked through in steps of at most
+            // 1.5 default_dt_s, the frame's landing proposal in the last one only.
+            const int steps = std::max(1, static_cast<int>(std::ceil(dt / (1.5 * config_.default_dt_s))));
+            for (int k = 0; k < steps; ++k) {
+                proposals_on_ = k == steps - 1;
+                propagate_gait(dt / steps);
+            }
+        } else {
+            propagate(dt);
+        }
     }
     last_t_ = t_s;
     const double body_n = config_.body_weight_n > 0.0 ? config_.body_weight_n : std::max(0.0, total);
@@ -409,10 +549,30 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
     double best_w = -1.0, best_s = 0.0;
     const bool keep = config_.systematic_resampling;  // weights accumulate between resamplings
     best_w = -std::numeric_limits<double>::infinity();
+    // With the gait model the likelihood is tempered for anneal_s after a (re)start, rising
+    // linearly from a tenth: the cloud stays wide while the first frames come in.
+    double power = config_.tile_likelihood ? config_.tile_power : config_.likelihood_power;
+    if (config_.gait_model && config_.anneal_s > 0.0) power *= std::min(1.0, 0.1 + 0.9 * since_start_s_ / config_.anneal_s);
+    // The model's errors are alike from one frame to the next: frames closer than
+    // error_time_s count for their share of it (the same evidence per second at any rate).
+    if (config_.gait_model && config_.error_time_s > 0.0) power *= std::min(1.0, frame_dt_ / config_.error_time_s);
+    // A frame that reads (next to) nothing tells nothing with the gait model: the walker is
+    // off the floor or the sensors dropped out; the walking cycle goes on unweighed.
+    if (config_.gait_model && !loaded) power = 0.0;
     for (int p = 0; p < config_.particles; ++p) {
+        if (config_.tile_likelihood) {
+            // The tile likelihood is a logarithm already (S of the MAP particle below).
+            const double l = tile_log_likelihood(p);
+            if (config_.log_weights)
+                w_(p) = (keep ? w_(p) : 0.0) + correction_(p) + log_prior(p) + power * l;
+            else
+                w_(p) = (keep ? w_(p) : 1.0) * prior(p) * std::exp(power * l);
+            if (w_(p) > best_w) best_w = w_(p), best = p;
+            continue;
+        }
         const double s = similarity(p, body_n);
         if (config_.log_weights)
-            w_(p) = (keep ? w_(p) : 0.0) + log_prior(p) +
+            w_(p) = (keep ? w_(p) : 0.0) + (uses_aux() ? correction_(p) : 0.0) + log_prior(p) +
                    config_.likelihood_power * std::log(std::max(s, std::numeric_limits<double>::min()));
         else
             w_(p) = (keep ? w_(p) : 1.0) * prior(p) * (config_.likelihood_power == 1.0 ? s : std::pow(s, config_.likelihood_power));  // 3.2
@@ -426,7 +586,10 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
         e.theta_rad = wrap_angle(x_(o + 2, best));
         e.contact = (beta_[static_cast<std::size_t>(best)] >> foot) & 1u;
     }
-    if (config_.mean_estimate && std::isfinite(best_w) && (config_.log_weights || best_w > 0.0)) {
+    if (config_.tile_likelihood) best_s = similarity(best, body_n);
+    if (config_.gait_model && config_.mean_estimate && std::isfinite(best_w)) {
+        estimate_gait(best_w);
+    } else if (config_.mean_estimate && std::isfinite(best_w) && (config_.log_weights || best_w > 0.0)) {
         // The weighted mean of the cloud per foot (headings: circular), contact by weight.
         double sw = 0.0, acc[2][5] = {};
         for (int p = 0; p < config_.particles; ++p) {
@@ -474,7 +637,9 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
         for (int p = 0; p < n; ++p) w_(p) = config_.log_weights ? std::exp(w_(p)) : w_(p);
         resample();
     } else if (sum * sum < config_.ess_fraction * n * squares) {
-        resample_systematic();
+        if (config_.gait_model && config_.label_groups) resample_grouped();
+        else resample_systematic();
+        if (config_.gait_model) refresh_swings();
     }
     return FrameStatus::ok;
 }

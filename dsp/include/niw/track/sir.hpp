@@ -11,6 +11,12 @@
 // is contact"); Gamma_i scales the noise along and across the foot's heading; S of two
 // zero readings (0/0) is 1 (both agree that nothing is there), negative readings count as
 // 0; the body weight F is the frame's total force.
+//
+// Improvements on the seed (issue 4) are switches in SirConfig, each off by default (the
+// defaults are the faithful filter, draw for draw) and all on in SirConfig::improved():
+// 1-8 refine the seed's filter (sir.cpp); 9-13 replace its dynamics by a walking cycle,
+// its foot by a rolling sole and S by a likelihood of the tiles' forces and moments
+// (sir_gait.cpp).
 #pragma once
 
 #include <array>
@@ -84,6 +90,8 @@ struct SirConfig {
     double min_width_m = -0.02;
     double max_width_m = 0.45;
     double limit_sigma_m = 0.02;
+    double min_apart_m = 0.0;  // and the midpoints at least this far apart (the soles do not
+                               // overlap), a fall-off of 1 cm; 0.12 in improved()
 
     // 4. The estimate is the weighted mean of the cloud (per foot; contact by weighted
     //    majority) instead of the MAP particle.
@@ -117,7 +125,147 @@ struct SirConfig {
     //    beta does not change in a step, in place of delta.
     double contact_stay = 0.0;
 
-    static SirConfig improved();  // Table 3.2 with every improvement on
+    // --- 9-13: the gait model and its companions (issue 4). Measured figures: `niw sim
+    // floor` walks, 0.57 N/sensor noise, 10 s, sim seeds 1-6 x tracker seeds 1-3 unless
+    // said; RMS over the frames with a true foot in contact (Table 3.1 as `niw track`
+    // scores it) and, in brackets, over the frames where a true foot carries >= 20 N on
+    // the floor (a toe over the edge is not seen by the sensors). Contact RMS (m):
+    //             faithful               improvements 1-8       improved()
+    //             20 Hz       100 Hz     20 Hz      100 Hz      20 Hz       100 Hz
+    //   cross     0.87 [0.84] 0.78 [0.74] 0.25 [0.21] 0.29 [0.26] 0.19 [0.11] 0.23 [0.17]
+    //   diagonal  0.99 [0.97] 0.98 [0.95] 0.78 [0.74] 0.89 [0.83] 0.13 [0.14] 0.15 [0.15]
+    //   turn      0.43 [0.39] 0.43 [0.38] 1.07 [0.94] 1.09 [0.94] 0.29 [0.20] 0.26 [0.18]
+    //   stand     0.065       0.071       0.021       0.016       0.007       0.007
+    // From a crossing's third footfall on (20 Hz) the feet are held to 0.7 cm (cross), 1.1
+    // cm (diagonal) in stance and 6-9 cm in swing, labels right in every frame; the error
+    // left is the first step or two of each crossing (one foot, partly beyond the edge,
+    // nothing to step from: its heading and which foot it is are not seen; before the
+    // first 50 N nothing is tracked) and the turn on the spot. See the report of issue 4.
+    //
+    // 9. Gait model: the seed's dynamics (and gait_swing, exit_step, delta) replaced by a
+    //    walking cycle. Each foot is in stance (it does not move; stance_roughen_m and
+    //    stance_roughen_rad of roughening a frame at 20 Hz, as a diffusion, shrinking by
+    //    1 + time seen in stance / stance_roughen_time_s: the kernel of a static
+    //    parameter; a turn of the heading pivots about the foot's centre of pressure, which
+    //    the frame pins down, not about its midpoint) or in swing. A foot lands with a
+    //    stance duration drawn from N(stance_time_s, stance_time_sigma_s) (with probability
+    //    stand_share: no end, it stands), roughened by stance_time_jitter_s a frame; when it
+    //    has passed and the other foot is down the foot lifts off (a standing one at
+    //    stand_liftoff_per_s). A lifted foot flies a minimum-jerk path lasting
+    //    N(swing_duration_s, swing_duration_sigma_s) to a landing drawn as it lifts: one
+    //    step ahead of the other foot, step_length_m (+- step_length_sigma_m) along the
+    //    walker's heading and step_width_m (+- step_width_sigma_m) to its own side, heading
+    //    the walker's plus toe-out (toe_out_rad +- step_heading_sigma_rad); or, with
+    //    probability turn_share, a turning step: within turn_sigma_m of beside the other
+    //    foot, heading +- turn_heading_sigma_rad. The walker's heading (one per particle) is
+    //    that of the last step: along it less its sideways part, or for a short step the
+    //    new foot's heading less its toe-out; the foot put down last points along it
+    //    (+- toe_out_sigma_rad, a prior applied each frame; 0: off). After resampling a
+    //    foot in the air gets a fresh landing and swing duration from their prior (nothing
+    //    has seen them). A gap between frames is walked through in steps of at most 1.5
+    //    default_dt_s; a frame reading next to nothing (below start_force_n and
+    //    start_tile_n) is not weighed. The filter starts (and restarts) from the frame: a
+    //    foot at the load (a tile drawn by its force) up to 0.6 of a stance after landing,
+    //    the other a step behind about to lift off or already swinging, the walker heading
+    //    for the floor's centre +- entry_heading_sigma_rad; or (3 in 10, unless the load is
+    //    within 0.4 m of an edge, where walkers come in) both feet standing on the load. It
+    //    also starts on a tile carrying start_tile_n (0: off). Its draws come from its own
+    //    generator (xoshiro256**), the seed's filter keeps mt19937_64. Needs log_weights.
+    //    Improvements 1-8 -> improved() (9-13): the table above.
+    bool gait_model = false;
+    double stance_time_s = 0.709;  // a typical gait: cadence 105 steps/min, stance 62%
+    double stance_time_sigma_s = 0.04;
+    double stance_time_jitter_s = 0.008;  // without (tracker seed 1): cross 0.16 -> 0.22 m, diagonal 0.18 -> 0.23 m
+    double swing_duration_s = 0.434;
+    double swing_duration_sigma_s = 0.03;
+    double stand_share = 0.02;
+    double stand_liftoff_per_s = 0.3;
+    double toe_out_rad = 0.12;
+    double toe_out_sigma_rad = 0.1;
+    double step_length_sigma_m = 0.06;
+    double step_width_sigma_m = 0.03;
+    double step_heading_sigma_rad = 0.1;
+    double turn_share = 0.1;
+    double turn_sigma_m = 0.3;
+    double turn_heading_sigma_rad = 0.8;
+    double stance_roughen_m = 0.003;
+    double stance_roughen_rad = 0.03;
+    double stance_roughen_time_s = 0.1;
+    double entry_heading_sigma_rad = 0.5;
+    double start_tile_n = 0.0;
+    // Robustness of the search (with gait_model): the tile likelihood's power rises
+    // linearly from a tenth over anneal_s after a (re)start (the cloud stays wide while
+    // the first, partial frames come in; without, tracker seeds 2-4: cross 0.21 -> 0.25 m,
+    // diagonal 0.10 -> 0.12 m); frames closer than error_time_s share their
+    // evidence (power x dt / error_time_s, 0: off; the model's errors are alike from one
+    // frame to the next, so 100 Hz frames must not count five times what 20 Hz frames do:
+    // at 100 Hz, sim seeds 1-6, tracker seed 1, contact RMS cross 0.26 -> 0.22 m,
+    // diagonal 0.25 -> 0.13 m; no change at 20 Hz); a particle's labels swap at
+    // label_flip_per_s (off: label groups do it better).
+    double anneal_s = 0.0;
+    double error_time_s = 0.0;
+    double label_flip_per_s = 0.0;
+    // 10. Rolling sole: H puts a stance foot's load on its sole as four pressure regions
+    //     (heel, lateral midfoot, metatarsal heads, toes; each a 2 x 2 pattern with its
+    //     region's spread, mirrored for the right foot), weighted by the stance phase (time
+    //     since landing over the stance's duration): the centre of pressure rolls heel ->
+    //     toe, ~0.19 m over a stance, as in gait analysis (the description the floor
+    //     simulator follows, so on its walks the model is near exact: on real feet expect
+    //     larger errors); past the stance (standing) the quiet-standing balance (centre of
+    //     pressure at 41% of the foot). Off (point feet, the same H otherwise): cross 0.16
+    //     -> 0.39 m, diagonal 0.18 -> 0.40 m (tracker seed 1).
+    bool rolling_sole = false;
+    // 11. Tile likelihood: instead of S, a Gaussian likelihood of each tile's net force and
+    //     moments (the sums over its corners, which carry all that the tile tells: the
+    //     floor is a set of plates in equilibrium), with the standard deviation tile_sigma_n
+    //     on the force (tile_sigma_n * pitch / 2 on the moments) plus a model error of
+    //     tile_kappa x the force and tile_model_m x the force on the moments. The load on
+    //     each foot is not a fixed share of body weight but solved per particle in closed
+    //     form (least squares for the two loads, 2 x 2): a foot in stance on the floor
+    //     carries at least min_load_n and no foot more than load_cap body weights (given, or
+    //     the largest total seen, at least typical_body_n); with load_prior_sigma > 0 a
+    //     stance foot's load is expected to follow the vertical force of gait over its
+    //     stance (the double hump: peaks 1.1 body weights, valley 0.74), +- that many body
+    //     weights (the body weight followed as the mean force on the floor): it says how
+    //     much of a foot is off the floor at an edge, and how the load passes from foot to
+    //     foot in double support. tile_power tempers the likelihood (likelihood_power stays
+    //     S's). With the gait model and rolling sole, S^50 in its place measured about the
+    //     same on cross (0.165 vs 0.163 m) and worse on diagonal and turn (0.21 vs 0.18,
+    //     0.36 vs 0.30 m, tracker seed 1); without the load prior: turn 0.30 -> 0.32 m.
+    bool tile_likelihood = false;
+    double tile_sigma_n = 3.0;
+    double tile_kappa = 0.05;
+    double tile_model_m = 0.01;
+    double tile_power = 1.0;
+    double min_load_n = 35.0;
+    double load_cap = 1.3;
+    double typical_body_n = 700.0;
+    double load_prior_sigma = 0.0;
+    // 12. Landing proposal (with gait_model; 0: off): a foot landing in a frame takes, with
+    //     this probability, its landing from the frame rather than from its prior: a tile
+    //     that gained load since the last frame and is not under the other foot, drawn by
+    //     the load gained, at the centre of pressure of it and its gaining neighbours less
+    //     the heel's offset, +- proposal_sigma_m; the weight is corrected by prior /
+    //     proposal (the mixture's density), so the filter stays a proper SIR. Off: turn
+    //     0.30 -> 0.67 m, cross 0.16 -> 0.21 m (tracker seed 1).
+    double landing_proposal = 0.0;
+    double proposal_sigma_m = 0.04;
+    // 13. Label groups (with gait_model): on a (re)start half the particles call the loaded
+    //     foot left, half right, and each half is resampled on its own (its share of the
+    //     weight kept), so the two readings are weighed against each other until one falls
+    //     below group_drop of the weight; the estimate is the heavier half's (the one shown
+    //     keeps it until the other weighs 4 times as much). From a crossing's third
+    //     footfall on, diagonal: labels right 99.3% -> 100% of the frames, stance RMS 6.9 ->
+    //     1.1 cm; over all the frames it costs a little (contact RMS, tracker seeds 2-4:
+    //     cross 0.19 -> 0.21 m, diagonal 0.08 -> 0.10 m): the first steps stay ambiguous.
+    bool label_groups = false;
+    double group_drop = 1e-4;
+
+    // Table 3.2 with the improvements on: 1-8 as before (1 and 8 superseded by 9) and 9-13,
+    // 5000 particles, tile_power 0.5, step_length_m 0.6, min_apart_m 0.12, anneal_s 0.5,
+    // label groups (group_drop 1e-8), entry_heading_sigma_rad 0.2, load_prior_sigma 0.3,
+    // landing_proposal 0.3 (proposal_sigma_m 0.015), start_tile_n 30, error_time_s 0.05.
+    static SirConfig improved();
 };
 const char* validate(const SirConfig& c);  // why it is refused, or nullptr
 
@@ -170,6 +318,38 @@ private:
     void resample_systematic();
     double log_prior(int particle) const;
     void propagate(double dt);
+    // The gait model, the rolling sole and the tile likelihood (sir_gait.cpp).
+    bool uses_aux() const { return config_.gait_model || config_.rolling_sole || config_.tile_likelihood; }
+    void initialise_gait(std::span<const float> frame);
+    void propagate_gait(double dt);
+    void draw_landing(int particle, int foot);
+    double walker_heading_at_lift(int particle, int foot) const;
+    void refresh_swings();
+    void flip_labels(int particle);
+    void set_heading(int particle, int foot, double theta);
+    void resample_grouped();
+    double swing_duration_after(double tau);
+    double landing_density(int particle, int foot, double x, double y) const;
+    void prepare_tiles(std::span<const float> frame);
+    int sole_points(int particle, int foot, double* px, double* py, double* pw) const;
+    double tile_log_likelihood(int particle);
+    void estimate_gait(double best_w);
+    bool on_floor(int particle, int foot) const;
+
+    // The gait model draws from its own generator (xoshiro256**, normals by Marsaglia's
+    // polar method in pairs): several times quicker than std::normal_distribution on
+    // mt19937_64, which the seed's filter keeps (its draws stay as they were).
+    struct FastRng {
+        std::uint64_t s[4] = {};
+        double spare = 0.0;
+        bool have_spare = false;
+        void seed(std::uint64_t v);
+        std::uint64_t next();
+        double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
+        double normal();
+    };
+    double gauss() { return fast_.normal(); }
+    double unif() { return fast_.uniform(); }
 
     floor::Geometry g_;
     SirConfig config_;
@@ -177,6 +357,7 @@ private:
     std::mt19937_64 rng_;
     std::normal_distribution<double> normal_{0.0, 1.0};
     std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+    FastRng fast_;
 
     Eigen::Matrix<double, 18, Eigen::Dynamic> x_, scratch_;
     std::vector<std::uint8_t> beta_, beta_scratch_;  // bit 0 left, bit 1 right in contact
@@ -191,6 +372,29 @@ private:
     bool restarted_ = false;  // started once, then restarted after an empty floor
     double empty_s_ = 0.0;    // how long the floor has carried less than start_force_n
     bool empty_floor_ = false; // this frame carries less than start_force_n (exit_step)
+    // Per particle (columns), with uses_aux(): per foot (rows o = foot * kAuxFoot) the time
+    // in its phase, the swing's start pose (o + 1..3) and landing (o + 4..6), the swing's
+    // duration, the load solved for it, the landing's kind (0 step, 1 turn), the stance's
+    // duration, how long the filter has seen the stance, and the cosine and sine of the
+    // foot's heading (x_ row o + 2, kept with it by set_heading); per particle the walker's
+    // heading at the last step, and its label group.
+    static constexpr int kAuxFoot = 14, kAuxHeading = 2 * kAuxFoot, kAuxGroup = kAuxHeading + 1, kAuxRows = kAuxGroup + 1;
+    Eigen::MatrixXd aux_, aux_scratch_;
+    // Per tile, with tile_likelihood: net force, moments about its centre, and the inverse
+    // variances of force and moments; the last frame's forces; the tiles that gained load.
+    Eigen::Matrix<double, 5, Eigen::Dynamic> tile_obs_;
+    Eigen::VectorXd tile_prev_f_, gain_cumulative_, gain_x_, gain_y_;
+    Eigen::VectorXd correction_;  // per particle: log prior / proposal of this frame's landings
+    std::vector<int> gain_tiles_;
+    int gain_count_ = 0;
+    bool have_prev_tiles_ = false;
+    double body_seen_n_ = 0.0;  // the largest total force seen
+    double since_start_s_ = 0.0;  // time since the filter (re)started
+    double body_n_est_ = 0.0;     // the body weight (load_prior_sigma)
+    double frame_dt_ = 0.05;      // this frame's step
+    int shown_group_ = -1;        // the label group the estimate came from (label_groups)
+    bool proposals_on_ = true;    // this step of the gait model may use the frame's landings
+    double load_ref_n_ = 0.0;   // the most one foot may carry
 };
 
 }  // namespace niw::track

@@ -1,0 +1,840 @@
+// The SIR tracker's gait model, rolling sole and tile likelihood (improvements 9-12 of
+// niw/track/sir.hpp): a walking cycle instead of the seed's drift, the centre of pressure
+// rolling heel to toe over a stance, a Gaussian likelihood of each tile's force and moments
+// with the two feet's loads solved per particle, and a data-driven proposal for landings.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "niw/track/sir.hpp"
+
+namespace niw::track {
+
+namespace {
+
+constexpr int kFootRows = 9;  // as in sir.cpp
+enum AuxRow { kTau = 0, kStartX, kStartY, kStartTh, kLandX, kLandY, kLandTh, kSwingDur, kLoad, kKind, kStanceDur, kSeen, kCos, kSin };
+constexpr double kStanding = 1e9;
+constexpr int kMaxGains = 64;  // gaining tiles considered by the landing proposal  // the stance duration of a standing foot
+constexpr double kPi = std::numbers::pi;
+
+// An angle in [-pi, pi] (quicker than std::remainder; the angles here are near that range).
+double wrap(double a)
+{
+    if (a >= -kPi && a <= kPi) return a;
+    return a - 2.0 * kPi * std::nearbyint(a * (0.5 / kPi));
+}
+
+double smoothstep(double a, double b, double x)
+{
+    if (x <= a) return 0.0;
+    if (x >= b) return 1.0;
+    const double u = (x - a) / (b - a);
+    return u * u * (3.0 - 2.0 * u);
+}
+
+double min_jerk(double u)
+{
+    u = std::clamp(u, 0.0, 1.0);
+    return u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
+}
+
+// The sole's pressure regions (heel, lateral midfoot, metatarsal heads, toes): centre along
+// the foot (fraction of its length, heel -) and towards its lateral edge (fraction of its
+// width), and spread along and across; after plantar pressure maps of walking (the
+// centroids and spreads of the regions the floor simulator uses, clipped to the sole).
+struct Region {
+    double along, lateral, sd_along, sd_across;
+};
+constexpr Region kRegions[4] = {
+    {-0.368, 0.007, 0.065, 0.153},
+    {-0.079, 0.169, 0.090, 0.096},
+    {0.211, -0.019, 0.059, 0.214},
+    {0.407, -0.135, 0.038, 0.139},
+};
+
+// Weights of the regions at stance phase s (0 heel strike, 1 toe off): heel, foot flat,
+// forefoot, push-off over the toes. Past the stance the foot stands (41% of its length).
+void roll_weights(double s, double* w)
+{
+    const double a[4] = {1.0 - smoothstep(0.15, 0.55, s), 0.3 * smoothstep(0.05, 0.30, s) * (1.0 - smoothstep(0.45, 0.75, s)),
+                         smoothstep(0.20, 0.55, s) * (1.0 - 0.55 * smoothstep(0.80, 1.0, s)), 0.9 * smoothstep(0.60, 0.98, s)};
+    constexpr double stand[4] = {0.55, 0.10, 0.40, 0.08};
+    const double b = smoothstep(1.0, 1.3, s);
+    double sum = 0.0;
+    for (int r = 0; r < 4; ++r) sum += w[r] = (1.0 - b) * a[r] + b * stand[r];
+    for (int r = 0; r < 4; ++r) w[r] /= sum;
+}
+
+// roll_weights and the centre of pressure they give (fractions of the foot's length and
+// width), tabulated over s in [0, 1.3] (past it the foot stands) and interpolated.
+struct RollTable {
+    static constexpr int kSteps = 1300;
+    std::array<std::array<double, 6>, kSteps + 1> v{};
+    RollTable()
+    {
+        for (int i = 0; i <= kSteps; ++i) {
+            double w[4];
+            roll_weights(1.3 * i / kSteps, w);
+            auto& e = v[static_cast<std::size_t>(i)];
+            for (int r = 0; r < 4; ++r) e[static_cast<std::size_t>(r)] = w[r], e[4] += w[r] * kRegions[r].along, e[5] += w[r] * kRegions[r].lateral;
+        }
+    }
+    void at(double s, double* out) const
+    {
+        const double x = std::clamp(s, 0.0, 1.3) / 1.3 * kSteps;
+        const int i = std::min(kSteps - 1, static_cast<int>(x));
+        const double f = x - i;
+        const auto& a = v[static_cast<std::size_t>(i)];
+        const auto& b = v[static_cast<std::size_t>(i) + 1];
+        for (int k = 0; k < 6; ++k) out[k] = a[static_cast<std::size_t>(k)] + f * (b[static_cast<std::size_t>(k)] - a[static_cast<std::size_t>(k)]);
+    }
+};
+const RollTable& roll_table()
+{
+    static const RollTable t;
+    return t;
+}
+
+// The centre of pressure of a foot at stance phase s, from its midpoint: along the foot
+// and towards its lateral edge (metres).
+void cop_offset(double s, double length, double width, double& along, double& lateral)
+{
+    double e[6];
+    roll_table().at(s, e);
+    along = e[4] * length;
+    lateral = e[5] * width;
+}
+
+// The vertical force of one foot over its stance (s 0 to 1), in body weights: the double
+// hump of gait analysis (peaks ~1.1 at 22% and 78%, valley ~0.74), stance 62% of a stride.
+double gait_force(double s)
+{
+    if (!(s >= 0.0 && s <= 1.0)) return 0.0;
+    constexpr double a3 = 0.35, a = 1.0 / (2.0 * 0.62 * (2.0 / kPi) * (1.0 + a3 / 3.0));
+    return a * (std::sin(kPi * s) + a3 * std::sin(3.0 * kPi * s));
+}
+
+double gauss2(double dx, double dy, double sx, double sy)
+{
+    const double a = dx / sx, b = dy / sy;
+    return std::exp(-0.5 * (a * a + b * b)) / (2.0 * kPi * sx * sy);
+}
+
+}  // namespace
+
+void SirTracker::FastRng::seed(std::uint64_t v)
+{
+    for (auto& w : s) {  // splitmix64
+        std::uint64_t z = (v += 0x9e3779b97f4a7c15ull);
+        z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+        z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+        w = z ^ (z >> 31);
+    }
+    have_spare = false;
+}
+
+std::uint64_t SirTracker::FastRng::next()
+{
+    const auto rotl = [](std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); };
+    const std::uint64_t out = rotl(s[1] * 5, 7) * 9, t = s[1] << 17;
+    s[2] ^= s[0];
+    s[3] ^= s[1];
+    s[1] ^= s[2];
+    s[0] ^= s[3];
+    s[2] ^= t;
+    s[3] = rotl(s[3], 45);
+    return out;
+}
+
+double SirTracker::FastRng::normal()
+{
+    if (have_spare) {
+        have_spare = false;
+        return spare;
+    }
+    double u, v, q;
+    do {
+        u = 2.0 * uniform() - 1.0;
+        v = 2.0 * uniform() - 1.0;
+        q = u * u + v * v;
+    } while (q >= 1.0 || q == 0.0);
+    const double f = std::sqrt(-2.0 * std::log(q) / q);
+    spare = v * f;
+    have_spare = true;
+    return u * f;
+}
+
+void SirTracker::set_heading(int p, int foot, double theta)
+{
+    x_(foot * kFootRows + 2, p) = theta;
+    aux_(foot * kAuxFoot + kCos, p) = std::cos(theta);
+    aux_(foot * kAuxFoot + kSin, p) = std::sin(theta);
+}
+
+int SirTracker::sole_points(int p, int foot, double* px, double* py, double* pw) const
+{
+    if (!(beta_[static_cast<std::size_t>(p)] & (1u << foot))) return 0;
+    const int o = foot * kFootRows;
+    const double cx = x_(o + 0, p), cy = x_(o + 1, p);
+    if (!config_.rolling_sole) {
+        px[0] = cx, py[0] = cy, pw[0] = 1.0;
+        return 1;
+    }
+    const double c = aux_(foot * kAuxFoot + kCos, p), sn = aux_(foot * kAuxFoot + kSin, p);
+    const double side = foot == 0 ? 1.0 : -1.0;  // the lateral edge: left of a left foot
+    const double tau = aux_(foot * kAuxFoot + kTau, p), stance = aux_(foot * kAuxFoot + kStanceDur, p);
+    // (without the gait model the stance's duration is not drawn: the typical one)
+    const double s = stance >= kStanding ? 2.0 : tau / (stance > 0.0 ? stance : config_.stance_time_s);
+    double w[6];
+    roll_table().at(s, w);
+    const double L = config_.sole_length_m, W = config_.sole_width_m;
+    int n = 0;
+    for (int r = 0; r < 4; ++r) {
+        if (!(w[r] > 1e-4)) continue;
+        for (int k = 0; k < 4; ++k) {
+            const double a = (kRegions[r].along + (k & 1 ? 1.0 : -1.0) * kRegions[r].sd_along) * L;
+            const double l = side * (kRegions[r].lateral + (k & 2 ? 1.0 : -1.0) * kRegions[r].sd_across) * W;
+            px[n] = cx + a * c - l * sn;
+            py[n] = cy + a * sn + l * c;
+            pw[n] = 0.25 * w[r];
+            ++n;
+        }
+    }
+    return n;
+}
+
+bool SirTracker::on_floor(int p, int foot) const
+{
+    const int o = foot * kFootRows;
+    const double cx = x_(o + 0, p), cy = x_(o + 1, p), h = 0.5 * config_.sole_length_m;
+    const double c = aux_(foot * kAuxFoot + kCos, p) * h, s = aux_(foot * kAuxFoot + kSin, p) * h;
+    return g_.tile_at({cx, cy}) >= 0 || g_.tile_at({cx + c, cy + s}) >= 0 || g_.tile_at({cx - c, cy - s}) >= 0;
+}
+
+void SirTracker::prepare_tiles(std::span<const float> frame)
+{
+    const double span = g_.pitch_m - 2.0 * g_.inset_m;
+    const double sf = config_.tile_sigma_n, sm = config_.tile_sigma_n * span / 2.0;
+    double total_gain = 0.0;
+    gain_count_ = 0;
+    for (int r = 0; r < g_.rows; ++r)
+        for (int c = 0; c < g_.cols; ++c) {
+            const int t = g_.tile_index(r, c);
+            double f[4];
+            for (int k = 0; k < 4; ++k) f[k] = frame[static_cast<std::size_t>(g_.sensor_index(r, c, k >> 1, k & 1))];
+            const double F = f[0] + f[1] + f[2] + f[3];
+            const double mx = 0.5 * span * (f[1] + f[3] - f[0] - f[2]), my = 0.5 * span * (f[2] + f[3] - f[0] - f[1]);
+            const double fp = std::max(F, 0.0);
+            tile_obs_(0, t) = F;
+            tile_obs_(1, t) = mx;
+            tile_obs_(2, t) = my;
+            tile_obs_(3, t) = 1.0 / (sf * sf + config_.tile_kappa * config_.tile_kappa * fp * fp);
+            tile_obs_(4, t) = 1.0 / (sm * sm + config_.tile_model_m * config_.tile_model_m * fp * fp);
+            // Load gained since the last frame, where there is load: where a foot lands.
+            const double gain = F - (have_prev_tiles_ ? tile_prev_f_(t) : 0.0);
+            if (F > 4.0 * sf && gain > 4.0 * sf && gain_count_ < kMaxGains) {
+                gain_tiles_[static_cast<std::size_t>(gain_count_)] = t;
+                gain_cumulative_(gain_count_) = total_gain += gain;
+                ++gain_count_;
+            }
+            tile_prev_f_(t) = F;
+        }
+    // Each gaining tile's blob: the centre of pressure of it and its gaining neighbours.
+    for (int k = 0; k < gain_count_; ++k) {
+        const int t = gain_tiles_[static_cast<std::size_t>(k)], r = t / g_.cols, c = t % g_.cols;
+        double f = 0.0, fx = 0.0, fy = 0.0;
+        for (int j = 0; j < gain_count_; ++j) {
+            const int u = gain_tiles_[static_cast<std::size_t>(j)], ur = u / g_.cols, uc = u % g_.cols;
+            if (std::abs(ur - r) > 1 || std::abs(uc - c) > 1) continue;
+            const floor::Point centre = g_.tile_centre(ur, uc);
+            const double F = tile_obs_(0, u);
+            f += F;
+            fx += F * centre.x_m + tile_obs_(1, u);
+            fy += F * centre.y_m + tile_obs_(2, u);
+        }
+        gain_x_(k) = fx / f;
+        gain_y_(k) = fy / f;
+    }
+    have_prev_tiles_ = true;
+    double total = 0.0;
+    for (int t = 0; t < g_.tiles(); ++t) total += tile_obs_(0, t);
+    body_seen_n_ = std::max(body_seen_n_, total);
+    // The body weight: given, or the mean force on the floor (over a stride of walking, or
+    // standing, it is the body weight), followed over ~3 s while the floor carries half of
+    // the current estimate; a typical one until then.
+    if (config_.body_weight_n > 0.0) body_n_est_ = config_.body_weight_n;
+    else if (!(body_n_est_ > 0.0)) body_n_est_ = config_.typical_body_n;
+    else if (total > 0.5 * body_n_est_) body_n_est_ += (total - body_n_est_) * std::min(1.0, frame_dt_ / 3.0);
+    load_ref_n_ = config_.load_cap * std::max(config_.body_weight_n > 0.0 ? config_.body_weight_n : body_seen_n_, config_.typical_body_n);
+}
+
+double SirTracker::tile_log_likelihood(int p)
+{
+    constexpr int kMaxPoints = 16, kMaxTiles = 2 * kMaxPoints;
+    int tiles[kMaxTiles];
+    double u[2][kMaxTiles][3];
+    double frac[2] = {0.0, 0.0};
+    int nt = 0;
+    double px[kMaxPoints], py[kMaxPoints], pw[kMaxPoints];
+    for (int foot = 0; foot < 2; ++foot) {
+        const int n = sole_points(p, foot, px, py, pw);
+        const double inv = 1.0 / g_.pitch_m, wx = g_.width_m(), wy = g_.depth_m();
+        for (int i = 0; i < n; ++i) {
+            // (floor::Geometry::tile_at and tile_centre, inline)
+            if (!(px[i] >= 0.0 && py[i] >= 0.0 && px[i] <= wx && py[i] <= wy)) continue;
+            const int c = std::min(g_.cols - 1, static_cast<int>(px[i] * inv)), r = std::min(g_.rows - 1, static_cast<int>(py[i] * inv));
+            const int t = r * g_.cols + c;
+            int k = 0;
+            while (k < nt && tiles[k] != t) ++k;
+            if (k == nt) {
+                tiles[nt] = t;
+                for (int f = 0; f < 2; ++f) u[f][nt][0] = u[f][nt][1] = u[f][nt][2] = 0.0;
+                ++nt;
+            }
+            u[foot][k][0] += pw[i];
+            u[foot][k][1] += pw[i] * (px[i] - (c + 0.5) * g_.pitch_m);
+            u[foot][k][2] += pw[i] * (py[i] - (r + 0.5) * g_.pitch_m);
+            frac[foot] += pw[i];
+        }
+    }
+    // Q(a) = a' H a - 2 g' a: the change of the squared residuals of the touched tiles from
+    // predicting nothing there.
+    double H00 = 0.0, H01 = 0.0, H11 = 0.0, g0 = 0.0, g1 = 0.0;
+    for (int k = 0; k < nt; ++k) {
+        const int t = tiles[k];
+        const double iF = tile_obs_(3, t), iM = tile_obs_(4, t);
+        const double* a = u[0][k];
+        const double* b = u[1][k];
+        H00 += a[0] * a[0] * iF + (a[1] * a[1] + a[2] * a[2]) * iM;
+        H11 += b[0] * b[0] * iF + (b[1] * b[1] + b[2] * b[2]) * iM;
+        H01 += a[0] * b[0] * iF + (a[1] * b[1] + a[2] * b[2]) * iM;
+        g0 += a[0] * tile_obs_(0, t) * iF + (a[1] * tile_obs_(1, t) + a[2] * tile_obs_(2, t)) * iM;
+        g1 += b[0] * tile_obs_(0, t) * iF + (b[1] * tile_obs_(1, t) + b[2] * tile_obs_(2, t)) * iM;
+    }
+    // The box: a foot in stance on the floor carries at least min_load_n, and no foot more
+    // than load_cap body weights (the largest load seen, at least typical_body_n).
+    const double lo0 = frac[0] > 1e-6 ? config_.min_load_n : 0.0, lo1 = frac[1] > 1e-6 ? config_.min_load_n : 0.0;
+    const double hi = std::max(load_ref_n_, std::max(lo0, lo1));
+    // With load_prior_sigma: a stance foot's load (whole foot, on the floor or not) is
+    // expected to follow the vertical force of gait over its stance, mu = BW f(s), +-
+    // load_prior_sigma BW (standing: half the body weight, +- 0.3 BW): a prior added to Q.
+    double mu[2] = {0.0, 0.0}, lam[2] = {0.0, 0.0};
+    if (config_.load_prior_sigma > 0.0) {
+        const double bw = body_n_est_;
+        for (int foot = 0; foot < 2; ++foot) {
+            if (!(beta_[static_cast<std::size_t>(p)] & (1u << foot))) continue;
+            const double stance = aux_(foot * kAuxFoot + kStanceDur, p), tau = aux_(foot * kAuxFoot + kTau, p);
+            double sd = config_.load_prior_sigma * bw;
+            if (stance >= kStanding) {
+                mu[foot] = 0.5 * bw;
+                sd = std::max(sd, 0.3 * bw);
+            } else {
+                mu[foot] = bw * gait_force(std::min(1.0, tau / stance));
+            }
+            lam[foot] = 1.0 / (sd * sd);
+        }
+        H00 += lam[0], H11 += lam[1];
+        g0 += lam[0] * mu[0], g1 += lam[1] * mu[1];
+        // (a foot off the floor still carries its load: the prior alone decides it)
+        if (frac[0] == 0.0 && lam[0] > 0.0) frac[0] = 1e-9;
+        if (frac[1] == 0.0 && lam[1] > 0.0) frac[1] = 1e-9;
+    }
+    const auto Q = [&](double a0, double a1) { return a0 * a0 * H00 + 2.0 * a0 * a1 * H01 + a1 * a1 * H11 - 2.0 * (g0 * a0 + g1 * a1); };
+    double a0 = 0.0, a1 = 0.0;
+    if (frac[0] > 0.0 && frac[1] > 0.0) {
+        const double det = H00 * H11 - H01 * H01;
+        bool inside = false;
+        if (det > 1e-12 * H00 * H11) {
+            a0 = (H11 * g0 - H01 * g1) / det;
+            a1 = (H00 * g1 - H01 * g0) / det;
+            inside = a0 >= lo0 && a1 >= lo1 && a0 <= hi && a1 <= hi;
+        }
+        if (!inside) {
+            // The minimum is on an edge of the box.
+            double best = std::numeric_limits<double>::infinity();
+            for (int e = 0; e < 4; ++e) {
+                double b0, b1;
+                if (e < 2) b0 = e == 0 ? lo0 : hi, b1 = std::clamp((g1 - H01 * b0) / H11, lo1, hi);
+                else b1 = e == 2 ? lo1 : hi, b0 = std::clamp((g0 - H01 * b1) / H00, lo0, hi);
+                const double q = Q(b0, b1);
+                if (q < best) best = q, a0 = b0, a1 = b1;
+            }
+        }
+    } else if (frac[0] > 0.0) {
+        a0 = std::clamp(g0 / H00, lo0, hi);
+    } else if (frac[1] > 0.0) {
+        a1 = std::clamp(g1 / H11, lo1, hi);
+    }
+    aux_(kLoad, p) = a0;
+    aux_(kAuxFoot + kLoad, p) = a1;
+    return -0.5 * (Q(a0, a1) + lam[0] * mu[0] * mu[0] + lam[1] * mu[1] * mu[1]);
+}
+
+// The walker's heading as `foot` lifts (its lift-off in the aux rows) and the other foot
+// is down: along the step from the lifted foot to the other one less the step's sideways
+// part; for a short step (turning) the other foot's heading less its toe-out.
+double SirTracker::walker_heading_at_lift(int p, int foot) const
+{
+    const int ob = (1 - foot) * kFootRows, a = foot * kAuxFoot;
+    const double side_b = foot == 0 ? -1.0 : 1.0;
+    const double vx = x_(ob + 0, p) - aux_(a + kStartX, p), vy = x_(ob + 1, p) - aux_(a + kStartY, p);
+    const double d2 = vx * vx + vy * vy, w = config_.step_width_m;
+    if (d2 > 0.09 && d2 > 4.0 * w * w) return std::atan2(vy, vx) - std::atan2(side_b * w, std::sqrt(d2 - w * w));
+    return x_(ob + 2, p) - side_b * config_.toe_out_rad;
+}
+
+// The prior of a landing, drawn as the foot lifts: a step ahead of the other foot, or a
+// turning step beside it.
+void SirTracker::draw_landing(int p, int foot)
+{
+    const int ob = (1 - foot) * kFootRows, a = foot * kAuxFoot;
+    const double side = foot == 0 ? 1.0 : -1.0;
+    const double psi = aux_(kAuxHeading, p);
+    const double c = std::cos(psi), s = std::sin(psi);
+    const bool turn = unif() < config_.turn_share;
+    double along, across, th;
+    if (!turn) {
+        along = config_.step_length_m + config_.step_length_sigma_m * gauss();
+        across = side * config_.step_width_m + config_.step_width_sigma_m * gauss();
+        th = psi + side * config_.toe_out_rad + config_.step_heading_sigma_rad * gauss();
+    } else {
+        along = config_.turn_sigma_m * gauss();
+        across = side * config_.step_width_m + config_.turn_sigma_m * gauss();
+        th = psi + side * config_.toe_out_rad + config_.turn_heading_sigma_rad * gauss();
+    }
+    aux_(a + kLandX, p) = x_(ob + 0, p) + along * c - across * s;
+    aux_(a + kLandY, p) = x_(ob + 1, p) + along * s + across * c;
+    aux_(a + kLandTh, p) = th;
+    aux_(a + kKind, p) = turn ? 1.0 : 0.0;
+}
+
+double SirTracker::landing_density(int p, int foot, double x, double y) const
+{
+    const int ob = (1 - foot) * kFootRows;
+    const double side = foot == 0 ? 1.0 : -1.0;
+    const double psi = aux_(kAuxHeading, p);  // as the foot lifted
+    const double c = std::cos(psi), s = std::sin(psi);
+    const double dx = x - x_(ob + 0, p), dy = y - x_(ob + 1, p);
+    const double along = c * dx + s * dy, across = -s * dx + c * dy;
+    const double straight =
+        gauss2(along - config_.step_length_m, across - side * config_.step_width_m, config_.step_length_sigma_m, config_.step_width_sigma_m);
+    const double turn = gauss2(along, across - side * config_.step_width_m, config_.turn_sigma_m, config_.turn_sigma_m);
+    return (1.0 - config_.turn_share) * straight + config_.turn_share * turn;
+}
+
+// A swing's duration from its prior, given that it has lasted tau.
+double SirTracker::swing_duration_after(double tau)
+{
+    const double lo = std::max(0.3 * config_.swing_duration_s, tau);
+    for (int k = 0; k < 8; ++k) {
+        const double d = config_.swing_duration_s + config_.swing_duration_sigma_s * gauss();
+        if (d > lo) return d;
+    }
+    return lo + config_.swing_duration_sigma_s * unif();
+}
+
+// After resampling: a foot in the air has been seen by nothing since it lifted, so its
+// landing and the swing's duration (given the time it has flown) are drawn afresh from
+// their prior; copies of one particle then fly to different landings.
+void SirTracker::refresh_swings()
+{
+    for (int p = 0; p < config_.particles; ++p) {
+        const std::uint8_t beta = beta_[static_cast<std::size_t>(p)];
+        for (int foot = 0; foot < 2; ++foot) {
+            if (beta & (1u << foot) || !(beta & (2u >> foot))) continue;  // in the air, the other down
+            const int a = foot * kAuxFoot, o = foot * kFootRows;
+            aux_(a + kSwingDur, p) = swing_duration_after(aux_(a + kTau, p));
+            draw_landing(p, foot);
+            const double w = min_jerk(aux_(a + kTau, p) / aux_(a + kSwingDur, p));
+            x_(o + 0, p) = aux_(a + kStartX, p) + w * (aux_(a + kLandX, p) - aux_(a + kStartX, p));
+            x_(o + 1, p) = aux_(a + kStartY, p) + w * (aux_(a + kLandY, p) - aux_(a + kStartY, p));
+            set_heading(p, foot, wrap(aux_(a + kStartTh, p) + w * wrap(aux_(a + kLandTh, p) - aux_(a + kStartTh, p))));
+        }
+    }
+}
+
+// Swaps which foot is called left in particle p (the feet stay where they are): the
+// walker's heading follows from the new sides, a foot in the air gets a new landing.
+void SirTracker::flip_labels(int p)
+{
+    for (int r = 0; r < kFootRows; ++r) std::swap(x_(r, p), x_(kFootRows + r, p));
+    for (int r = 0; r < kAuxFoot; ++r) std::swap(aux_(r, p), aux_(kAuxFoot + r, p));
+    std::uint8_t& beta = beta_[static_cast<std::size_t>(p)];
+    beta = static_cast<std::uint8_t>(((beta & 1u) << 1) | ((beta >> 1) & 1u));
+    // The walker's heading stays (it does not depend on the names); a foot in the air now
+    // lands on its new side.
+    for (int foot = 0; foot < 2; ++foot)
+        if (!(beta & (1u << foot)) && (beta & (2u >> foot))) draw_landing(p, foot);
+}
+
+// Systematic resampling within each label group, each keeping its share of the weight
+// (w_ holds log weights, the largest 0); a group with less than group_drop of the weight
+// is given up and the other one takes all the particles.
+void SirTracker::resample_grouped()
+{
+    const int n = config_.particles;
+    double mass[2] = {0.0, 0.0};
+    int count[2] = {0, 0};
+    for (int p = 0; p < n; ++p) {
+        const int g = aux_(kAuxGroup, p) > 0.5 ? 1 : 0;
+        mass[g] += std::exp(w_(p));
+        ++count[g];
+    }
+    const double total = mass[0] + mass[1];
+    const bool alive[2] = {count[0] > 0 && mass[0] > config_.group_drop * total, count[1] > 0 && mass[1] > config_.group_drop * total};
+    const int quota[2] = {alive[0] ? (alive[1] ? n / 2 : n) : 0, alive[1] ? (alive[0] ? n - n / 2 : n) : 0};
+    int out = 0;
+    for (int g = 0; g < 2; ++g) {
+        if (quota[g] == 0) continue;
+        const double step = mass[g] / quota[g];
+        double target = unif() * step, acc = 0.0;
+        int made = 0, last = -1;
+        for (int p = 0; p < n && made < quota[g]; ++p) {
+            if ((aux_(kAuxGroup, p) > 0.5 ? 1 : 0) != g) continue;
+            last = p;
+            acc += std::exp(w_(p));
+            while (made < quota[g] && target < acc) {
+                scratch_.col(out) = x_.col(p);
+                beta_scratch_[static_cast<std::size_t>(out)] = beta_[static_cast<std::size_t>(p)];
+                aux_scratch_.col(out) = aux_.col(p);
+                ++out, ++made;
+                target += step;
+            }
+        }
+        for (; made < quota[g]; ++made, ++out) {  // (rounding)
+            scratch_.col(out) = x_.col(last);
+            beta_scratch_[static_cast<std::size_t>(out)] = beta_[static_cast<std::size_t>(last)];
+            aux_scratch_.col(out) = aux_.col(last);
+        }
+    }
+    x_.swap(scratch_);
+    beta_.swap(beta_scratch_);
+    aux_.swap(aux_scratch_);
+    const double top = std::max(alive[0] ? mass[0] / quota[0] : 0.0, alive[1] ? mass[1] / quota[1] : 0.0);
+    for (int p = 0; p < n; ++p) {
+        const int g = aux_(kAuxGroup, p) > 0.5 ? 1 : 0;
+        w_(p) = std::log(mass[g] / quota[g] / top);
+    }
+}
+
+void SirTracker::propagate_gait(double dt)
+{
+    const double flip = 1.0 - std::exp(-config_.label_flip_per_s * dt);
+    const double L = config_.sole_length_m, W = config_.sole_width_m;
+    const double eps = gain_count_ > 0 && proposals_on_ ? config_.landing_proposal : 0.0;
+    const double ps = config_.proposal_sigma_m;
+    const double rough = std::sqrt(dt / 0.05);  // roughening per frame at 20 Hz, as a diffusion
+    for (int p = 0; p < config_.particles; ++p) {
+        if (flip > 0.0 && unif() < flip) flip_labels(p);
+        std::uint8_t& beta = beta_[static_cast<std::size_t>(p)];
+        for (int foot = 0; foot < 2; ++foot) {
+            const int o = foot * kFootRows, a = foot * kAuxFoot;
+            const unsigned bit = 1u << foot, other = 1u << (1 - foot);
+            const double tau = aux_(a + kTau, p) + dt;
+            auto pose = x_.block<3, 1>(o, p);
+            if (beta & bit) {
+                const double stance = aux_(a + kStanceDur, p);
+                bool lift = false;
+                double left = 0.0;  // time since lifting
+                if (beta & other) {
+                    if (stance < kStanding) {
+                        lift = tau >= stance;
+                        left = std::min(dt, tau - stance);
+                    } else {
+                        lift = unif() < 1.0 - std::exp(-config_.stand_liftoff_per_s * dt);
+                        left = dt * unif();
+                    }
+                }
+                if (lift) {
+                    beta &= static_cast<std::uint8_t>(~bit);
+                    aux_(a + kStartX, p) = pose(0);
+                    aux_(a + kStartY, p) = pose(1);
+                    aux_(a + kStartTh, p) = pose(2);
+                    aux_(a + kSwingDur, p) = std::max(0.3 * config_.swing_duration_s,
+                                                      config_.swing_duration_s + config_.swing_duration_sigma_s * gauss());
+                    aux_(a + kTau, p) = left;
+                    aux_(kAuxHeading, p) = walker_heading_at_lift(p, foot);
+                    draw_landing(p, foot);
+                } else {
+                    // A stance foot does not move: the roughening shrinks as its frames
+                    // accumulate (the kernel of a static parameter's filter).
+                    aux_(a + kTau, p) = tau;
+                    const double seen = aux_(a + kSeen, p) += dt;
+                    const double k = rough / (1.0 + std::min(seen, 10.0) / config_.stance_roughen_time_s);
+                    pose(0) += k * config_.stance_roughen_m * gauss();
+                    pose(1) += k * config_.stance_roughen_m * gauss();
+                    const double turn = k * config_.stance_roughen_rad * gauss(), t2 = turn * turn;
+                    // cos and sin of the small angle `turn`, by their series
+                    const double ct = 1.0 - t2 / 2.0 * (1.0 - t2 / 12.0), st = turn * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0));
+                    if (config_.rolling_sole) {
+                        // Turn about the foot's centre of pressure, which the frame pins down,
+                        // not about its midpoint, which it does not (early in a stance the
+                        // load is all on the heel).
+                        double along, lateral;
+                        cop_offset(stance < kStanding ? tau / stance : 2.0, L, W, along, lateral);
+                        lateral *= foot == 0 ? 1.0 : -1.0;
+                        // the offset rotated by `turn` (a small angle: its series)
+                        const double c0 = aux_(a + kCos, p), s0 = aux_(a + kSin, p);
+                        const double ox = along * c0 - lateral * s0, oy = along * s0 + lateral * c0;
+                        pose(0) += ox - (ct * ox - st * oy);
+                        pose(1) += oy - (st * ox + ct * oy);
+                    }
+                    pose(2) += turn;
+                    // (the heading's cosine and sine turned by the same small angle)
+                    const double c0 = aux_(a + kCos, p), s0 = aux_(a + kSin, p);
+                    aux_(a + kCos, p) = c0 * ct - s0 * st;
+                    aux_(a + kSin, p) = s0 * ct + c0 * st;
+                    // The stance's end is seen only as it comes (and through the roll's pace):
+                    // its duration is roughened too, never below the time stood.
+                    if (stance < kStanding && config_.stance_time_jitter_s > 0.0)
+                        aux_(a + kStanceDur, p) = std::max(tau + 1e-3, stance + rough * config_.stance_time_jitter_s * gauss());
+                }
+                x_.block<6, 1>(o + 3, p).setZero();
+                continue;
+            }
+            const double dur = aux_(a + kSwingDur, p);
+            if (tau >= dur) {
+                // Landing: at the landing drawn on lifting, or (landing_proposal) where the
+                // frame gained load, weighted by prior / proposal.
+                double lx = aux_(a + kLandX, p), ly = aux_(a + kLandY, p);
+                const double th = aux_(a + kLandTh, p);
+                if (eps > 0.0) {
+                    // The gaining tiles not under the other foot, by the load they gained.
+                    double ox[16], oy[16], ow[16];
+                    int under[16], nu = 0;
+                    const int no = sole_points(p, 1 - foot, ox, oy, ow);
+                    for (int i = 0; i < no; ++i) under[nu++] = g_.tile_at({ox[i], oy[i]});
+                    double share[kMaxGains], total = 0.0;
+                    for (int k = 0; k < gain_count_; ++k) {
+                        const int t = gain_tiles_[static_cast<std::size_t>(k)];
+                        const double prev = k ? gain_cumulative_(k - 1) : 0.0;
+                        share[k] = std::find(under, under + nu, t) == under + nu ? gain_cumulative_(k) - prev : 0.0;
+                        total += share[k];
+                    }
+                    if (total > 0.0) {
+                        const double side = foot == 0 ? 1.0 : -1.0, c = std::cos(th), s = std::sin(th);
+                        // The heel's centre of pressure from the midpoint, floor axes.
+                        const double ha = kRegions[0].along * L, hl = side * kRegions[0].lateral * W;
+                        const double hx = ha * c - hl * s, hy = ha * s + hl * c;
+                        if (unif() < eps) {
+                            double target = unif() * total;
+                            int k = 0;
+                            while (k < gain_count_ - 1 && (share[k] == 0.0 || target >= share[k])) target -= share[k], ++k;
+                            lx = gain_x_(k) - hx + ps * gauss();
+                            ly = gain_y_(k) - hy + ps * gauss();
+                        }
+                        double q = 0.0;
+                        for (int k = 0; k < gain_count_; ++k)
+                            if (share[k] > 0.0) q += share[k] / total * gauss2(lx - (gain_x_(k) - hx), ly - (gain_y_(k) - hy), ps, ps);
+                        const double prior = landing_density(p, foot, lx, ly);
+                        const double mix = (1.0 - eps) * prior + eps * q;
+                        correction_(p) += std::log(std::max(prior, 1e-300) / std::max(mix, 1e-300));
+                    }
+                }
+                beta |= static_cast<std::uint8_t>(bit);
+                pose(0) = lx;
+                pose(1) = ly;
+                set_heading(p, foot, wrap(th));
+                if (beta & other) {
+                    // The walker's heading: along this step less its sideways part; for a
+                    // short step (turning) the new foot's heading less its toe-out.
+                    const int ob = (1 - foot) * kFootRows;
+                    const double side = foot == 0 ? 1.0 : -1.0;
+                    const double vx = lx - x_(ob + 0, p), vy = ly - x_(ob + 1, p), d2 = vx * vx + vy * vy;
+                    const double sw = config_.step_width_m;
+                    if (d2 > 0.09 && d2 > 4.0 * sw * sw) {
+                        aux_(kAuxHeading, p) = wrap(std::atan2(vy, vx) - std::atan2(side * sw, std::sqrt(d2 - sw * sw)));
+                    } else {
+                        aux_(kAuxHeading, p) = wrap(th - side * config_.toe_out_rad);  // turning: as the new foot points
+                    }
+                }
+                aux_(a + kTau, p) = std::min(dt, tau - dur);
+                aux_(a + kSeen, p) = 0.0;
+                aux_(a + kStanceDur, p) =
+                    unif() < config_.stand_share
+                        ? kStanding
+                        : std::max(0.3 * config_.stance_time_s, config_.stance_time_s + config_.stance_time_sigma_s * gauss());
+                x_.block<6, 1>(o + 3, p).setZero();
+                continue;
+            }
+            // Swing: the minimum-jerk path from the lift-off to the landing.
+            aux_(a + kTau, p) = tau;
+            const double w = min_jerk(tau / dur);
+            const double nx = aux_(a + kStartX, p) + w * (aux_(a + kLandX, p) - aux_(a + kStartX, p));
+            const double ny = aux_(a + kStartY, p) + w * (aux_(a + kLandY, p) - aux_(a + kStartY, p));
+            const double nt = aux_(a + kStartTh, p) + w * wrap(aux_(a + kLandTh, p) - aux_(a + kStartTh, p));
+            x_(o + 6, p) = x_(o + 3, p);
+            x_(o + 7, p) = x_(o + 4, p);
+            x_(o + 8, p) = x_(o + 5, p);
+            x_(o + 3, p) = (nx - pose(0)) / dt;
+            x_(o + 4, p) = (ny - pose(1)) / dt;
+            x_(o + 5, p) = wrap(nt - pose(2)) / dt;
+            pose(0) = nx;
+            pose(1) = ny;
+            set_heading(p, foot, wrap(nt));
+        }
+    }
+}
+
+void SirTracker::initialise_gait(std::span<const float> frame)
+{
+    // The loaded tiles, by force (prepare_tiles has read the frame).
+    (void)frame;
+    double total = 0.0, sx = 0.0, sy = 0.0;
+    int count = 0;
+    for (int t = 0; t < g_.tiles(); ++t) {
+        const double F = tile_obs_(0, t);
+        if (!(F > 4.0 * config_.tile_sigma_n)) continue;
+        const floor::Point centre = g_.tile_centre(t / g_.cols, t % g_.cols);
+        gain_tiles_[static_cast<std::size_t>(count)] = t;
+        gain_cumulative_(count) = total += F;
+        sx += F * centre.x_m + tile_obs_(1, t);
+        sy += F * centre.y_m + tile_obs_(2, t);
+        ++count;
+    }
+    // (InitialPose::from_first_frame false: half the particles around the given pose,
+    // initial_sigma_m wide, the others from the frame as usual)
+    const int from_frame = count;
+    const double cx = count ? sx / total : init_.x_m, cy = count ? sy / total : init_.y_m;
+    const double ex = g_.width_m() / 2.0 - cx, ey = g_.depth_m() / 2.0 - cy;
+    const double psi_frame = std::hypot(ex, ey) > 0.25 * g_.pitch_m * std::min(g_.rows, g_.cols) ? std::atan2(ey, ex) : init_.theta_rad;
+    bool given = false;
+    // Near an edge the walker is coming in (one foot down, stepping); inside, it may be
+    // standing on both feet.
+    const double edge = std::min(std::min(cx, g_.width_m() - cx), std::min(cy, g_.depth_m() - cy));
+    const double stand_share = edge > 0.4 ? 0.3 : 0.0;
+    const double L = config_.sole_length_m, W = config_.sole_width_m;
+    const auto draw_cop = [&](double& x, double& y) {
+        if (given) {
+            x = init_.x_m + config_.initial_sigma_m * gauss();
+            y = init_.y_m + config_.initial_sigma_m * gauss();
+            return;
+        }
+        if (count == 0) {
+            x = cx, y = cy;
+            return;
+        }
+        const double target = unif() * total;
+        int k = 0;
+        while (k < count - 1 && gain_cumulative_(k) <= target) ++k;
+        const int t = gain_tiles_[static_cast<std::size_t>(k)];
+        const floor::Point centre = g_.tile_centre(t / g_.cols, t % g_.cols);
+        x = centre.x_m + tile_obs_(1, t) / tile_obs_(0, t), y = centre.y_m + tile_obs_(2, t) / tile_obs_(0, t);
+    };
+    const double spread = 0.05;  // the load's centre is that of the part on the floor
+    shown_group_ = -1;
+    for (int p = 0; p < config_.particles; ++p) {
+        given = !init_.from_first_frame && (p % 2 == 1 || from_frame == 0);
+        const double psi = (given ? init_.theta_rad : psi_frame) + config_.entry_heading_sigma_rad * gauss();
+        // the foot on the load: half the particles (label groups: exactly) call it left
+        const int first = config_.label_groups ? (2 * p < config_.particles ? 0 : 1) : unif() < 0.5 ? 0 : 1;
+        const int second = 1 - first;
+        const double side = first == 0 ? 1.0 : -1.0;
+        const bool stand = unif() < stand_share;
+        const int o1 = first * kFootRows, o2 = second * kFootRows, a1 = first * kAuxFoot, a2 = second * kAuxFoot;
+        aux_.col(p).setZero();
+        x_.col(p).setZero();
+        beta_[static_cast<std::size_t>(p)] = 3;
+        double copx, copy;
+        draw_cop(copx, copy);
+        aux_(kAuxHeading, p) = psi;
+        aux_(kAuxGroup, p) = first;
+        const double th1 = psi + side * config_.toe_out_rad;
+        // A foot landed up to 0.6 of a stance ago (its heel may have landed off the floor),
+        // or a standing one; its centre of pressure from its midpoint.
+        const double tau1 = 0.6 * config_.stance_time_s * unif();
+        double off, lat;
+        cop_offset(stand ? 2.0 : tau1 / config_.stance_time_s, L, W, off, lat);
+        lat *= side;
+        x_(o1 + 0, p) = copx - off * std::cos(th1) + lat * std::sin(th1) + spread * gauss();
+        x_(o1 + 1, p) = copy - off * std::sin(th1) - lat * std::cos(th1) + spread * gauss();
+        set_heading(p, first, th1);
+        const double th2 = psi - side * config_.toe_out_rad;
+        if (stand) {
+            double bx, by;
+            draw_cop(bx, by);
+            x_(o2 + 0, p) = bx - off * std::cos(th2) + spread * gauss();
+            x_(o2 + 1, p) = by - off * std::sin(th2) + spread * gauss();
+            aux_(a1 + kTau, p) = aux_(a2 + kTau, p) = 2.0 * config_.stance_time_s;
+            aux_(a1 + kStanceDur, p) = aux_(a2 + kStanceDur, p) = kStanding;
+        } else {
+            // One step behind, about to lift off.
+            const double along = config_.step_length_m + config_.step_length_sigma_m * gauss();
+            const double across = side * config_.step_width_m + config_.step_width_sigma_m * gauss();
+            x_(o2 + 0, p) = x_(o1 + 0, p) - along * std::cos(psi) + across * std::sin(psi);
+            x_(o2 + 1, p) = x_(o1 + 1, p) - along * std::sin(psi) - across * std::cos(psi);
+            aux_(a1 + kTau, p) = tau1;
+            aux_(a1 + kStanceDur, p) = std::max(0.3 * config_.stance_time_s, config_.stance_time_s + config_.stance_time_sigma_s * gauss());
+            aux_(a2 + kStanceDur, p) = std::max(0.3 * config_.stance_time_s, config_.stance_time_s + config_.stance_time_sigma_s * gauss());
+            // It lifts about a double support (0.14 s) after the other foot landed.
+            aux_(a2 + kTau, p) = aux_(a2 + kStanceDur, p) - 0.25 * unif() + tau1;
+            if (aux_(a2 + kTau, p) >= aux_(a2 + kStanceDur, p)) {  // already in the air: swinging to its landing
+                beta_[static_cast<std::size_t>(p)] = static_cast<std::uint8_t>(1u << first);
+                aux_(a2 + kStartX, p) = x_(o2 + 0, p);
+                aux_(a2 + kStartY, p) = x_(o2 + 1, p);
+                aux_(a2 + kStartTh, p) = th2;
+                aux_(a2 + kSwingDur, p) = config_.swing_duration_s;
+                aux_(a2 + kTau, p) -= aux_(a2 + kStanceDur, p);
+                set_heading(p, second, th2);
+                draw_landing(p, second);
+                continue;
+            }
+        }
+        set_heading(p, second, th2);
+    }
+}
+
+void SirTracker::estimate_gait(double best_w)
+{
+    // The particles whose labels agree with the best one's (its left foot nearer their left
+    // than their right), and those that see the feet the other way round: the estimate is
+    // the weighted mean of the heavier group, its labels as that group has them.
+    int best = 0;
+    for (int p = 1; p < config_.particles; ++p)
+        if (w_(p) > w_(best)) best = p;
+    const auto agrees = [&](int p) {
+        const auto d = [&](int a, int b) { return std::hypot(x_(a, p) - x_(b, best), x_(a + 1, p) - x_(b + 1, best)); };
+        return d(0, 0) + d(kFootRows, kFootRows) <= d(0, kFootRows) + d(kFootRows, 0);
+    };
+    double same = 0.0, other = 0.0;
+    bool want = true;
+    int group = 0;
+    if (config_.label_groups) {
+        // The group reported last time keeps the estimate until the other weighs 4 times
+        // as much (the labels do not flicker while the two readings are close).
+        double mass[2] = {0.0, 0.0};
+        for (int p = 0; p < config_.particles; ++p) mass[aux_(kAuxGroup, p) > 0.5 ? 1 : 0] += std::exp(w_(p) - best_w);
+        group = shown_group_ >= 0 ? shown_group_ : (mass[1] > mass[0] ? 1 : 0);
+        if (mass[1 - group] > 4.0 * mass[group] || mass[group] == 0.0) group = 1 - group;
+        shown_group_ = group;
+    } else {
+        for (int p = 0; p < config_.particles; ++p) (agrees(p) ? same : other) += std::exp(w_(p) - best_w);
+        want = same >= other;
+    }
+    double sw = 0.0, acc[2][5] = {};
+    for (int p = 0; p < config_.particles; ++p) {
+        if (config_.label_groups ? (aux_(kAuxGroup, p) > 0.5 ? 1 : 0) != group : agrees(p) != want) continue;
+        const double v = std::exp(w_(p) - best_w);
+        sw += v;
+        for (int foot = 0; foot < 2; ++foot) {
+            const int o = foot * kFootRows;
+            acc[foot][0] += v * x_(o + 0, p);
+            acc[foot][1] += v * x_(o + 1, p);
+            acc[foot][2] += v * aux_(foot * kAuxFoot + kCos, p);
+            acc[foot][3] += v * aux_(foot * kAuxFoot + kSin, p);
+            if ((beta_[static_cast<std::size_t>(p)] >> foot) & 1u && on_floor(p, foot)) acc[foot][4] += v;
+        }
+    }
+    for (int foot = 0; foot < 2; ++foot) {
+        FootEstimate& e = estimate_.feet[static_cast<std::size_t>(foot)];
+        e.x_m = acc[foot][0] / sw;
+        e.y_m = acc[foot][1] / sw;
+        e.theta_rad = std::atan2(acc[foot][3], acc[foot][2]);
+        e.contact = acc[foot][4] > 0.5 * sw;
+    }
+}
+
+}  // namespace niw::track
