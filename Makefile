@@ -54,9 +54,10 @@ $(BUILD)/obj/%.o: %.cpp
 	@mkdir -p $(@D)
 	$(CXX) $(CXXFLAGS_ALL) $(if $(filter cli/%,$<),$(CLI_CFLAGS)) -c $< -o $@
 
+# The sanitizer build at -O1 -g1 (what sanitizers want, and it compiles much faster).
 $(BUILD)/asan/%.o: %.cpp
 	@mkdir -p $(@D)
-	$(CXX) $(CXXFLAGS_ALL) $(SAN) -DNIW_SANITIZED=1 -c $< -o $@
+	$(CXX) $(CXXSTD) -O1 -g1 $(ARCH) $(WARN) -fPIC -fno-fast-math $(INCLUDES) -MMD -MP $(SAN) -DNIW_SANITIZED=1 -c $< -o $@
 
 $(CORE_LIB): $(CORE_OBJ)
 	@mkdir -p $(@D)
@@ -114,10 +115,12 @@ $(BUILD)/bench/eq: bench/eq.cpp $(CORE_LIB)
 	@mkdir -p $(@D)
 	$(CXX) $(CXXSTD) -O3 $(ARCH) $(INCLUDES) -o $@ $< $(CORE_LIB) -lzita-convolver -lfftw3f -lbenchmark -lbenchmark_main $(CORE_LIBS)
 
-# libFuzzer targets, built with Debian's clang: the core compiled once with the fuzzer's
-# instrumentation (build/fuzzobj), each target linked against it.
+# libFuzzer targets, built with Debian's clang: the parts of the core they parse with
+# (the shoe decoder, OSC, DTW templates) compiled once with the fuzzer's instrumentation
+# (build/fuzzobj), each target linked against them.
 FUZZ_FLAGS := $(CXXSTD) -O1 -g $(ARCH) $(INCLUDES) -MMD -MP
-FUZZ_OBJ  := $(CORE_SRC:%.cpp=$(BUILD)/fuzzobj/%.o)
+FUZZ_CORE := $(filter dsp/src/fsr/% dsp/src/io/% dsp/src/dtw/%,$(CORE_SRC))
+FUZZ_OBJ  := $(FUZZ_CORE:%.cpp=$(BUILD)/fuzzobj/%.o)
 
 $(BUILD)/fuzzobj/%.o: %.cpp
 	@mkdir -p $(@D)
