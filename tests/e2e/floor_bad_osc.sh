@@ -53,7 +53,8 @@ check "bad input reported in $lines console lines over 4 s (at most one a second
 check "the reports name the problems" bash -c "grep -q 'malformed OSC packet\|not a whole number\|400 values\|143 values\|unknown OSC address\|NaN' '$work/pd.txt'"
 sleep 0.3
 check "oscdump got a /niw/contacts/alive for every frame" test "$(grep -c '/niw/contacts/alive' "$work/dump.txt")" -eq 400
-check "no NaN or infinity reached the aggregator" bash -c "! grep -qi 'nan\|inf' '$work/dump.txt'"
+# (the frames themselves go on to the aggregator unchanged, for its own [niw/floor])
+check "no NaN or infinity in the contacts the aggregator got" bash -c "! grep '/niw/contact' '$work/dump.txt' | grep -qi 'nan\|inf'"
 check "TUIO got a bundle for every frame" test "$(grep -c . "$work/tuio.hex")" -eq 400
 # The same frames without the bad packets, through the same core by `niw contacts`.
 "$niw" contacts "$work/frames.csv" -o "$work/clean.csv" 2> /dev/null
