@@ -54,6 +54,11 @@ $(BUILD)/obj/%.o: %.cpp
 	@mkdir -p $(@D)
 	$(CXX) $(CXXFLAGS_ALL) $(if $(filter cli/%,$<),$(CLI_CFLAGS)) -c $< -o $@
 
+# The tests themselves (not the core they test) at -O1 -g1: they compile much faster.
+$(BUILD)/obj/tests/%.o: tests/%.cpp
+	@mkdir -p $(@D)
+	$(CXX) $(CXXSTD) -O1 -g1 $(ARCH) $(WARN) -fPIC -fno-fast-math $(INCLUDES) -MMD -MP -c $< -o $@
+
 # The sanitizer build at -O1 -g1 (what sanitizers want, and it compiles much faster).
 $(BUILD)/asan/%.o: %.cpp
 	@mkdir -p $(@D)
@@ -125,6 +130,8 @@ FUZZ_OBJ  := $(FUZZ_CORE:%.cpp=$(BUILD)/fuzzobj/%.o)
 $(BUILD)/fuzzobj/%.o: %.cpp
 	@mkdir -p $(@D)
 	$(CLANGXX) $(FUZZ_FLAGS) -fsanitize=fuzzer-no-link,address,undefined -c $< -o $@
+
+.SECONDARY: $(FUZZ_OBJ)  # kept between runs (make would delete them as intermediates)
 
 $(BUILD)/fuzz/%: tests/fuzz/%.cpp $(FUZZ_OBJ)
 	@mkdir -p $(@D)
