@@ -250,25 +250,6 @@ TEST(TrackSir, BadFramesAreSkippedNotFatal)
     }
 }
 
-TEST(TrackSir, NoAllocationPerFrame)
-{
-    FloorSimulator sim(kFloor, sim_params(FloorScript::cross, 2.0));
-    SirConfig c;
-    c.particles = 500;
-    SirTracker tracker(kFloor, c);
-    std::vector<float> frame(static_cast<std::size_t>(kFloor.sensors()));
-    sim.frame(0, frame);
-    tracker.update(0.0, frame);
-    std::vector<std::vector<float>> frames;
-    for (long n = 1; n < sim.frame_count(); ++n) {
-        sim.frame(n, frame);
-        frames.push_back(frame);
-    }
-    niw::test::AllocationCounter count;
-    for (std::size_t n = 0; n < frames.size(); ++n) tracker.update(sim.time_s(static_cast<long>(n) + 1), frames[n]);
-    EXPECT_EQ(count.allocations(), 0u);
-}
-
 TEST(TrackSir, DISABLED_WalkConverges)
 {
     // Measured with Table 3.2's values: on the floor the feet are lost by the first
@@ -495,11 +476,13 @@ TEST(TrackSirImproved, BeatsTheFaithfulFilterOnAWalk)
     EXPECT_LT(improved, legacy / 3.0);
 }
 
-TEST(TrackSirImproved, NoAllocationPerFrame)
+// Every filter (0 the old improvements, 1 with the footprint, 2 the improved, 3 the
+// faithful) allocates nothing per frame.
+TEST(TrackSir, NoAllocationPerFrame)
 {
-    for (int k = 0; k < 3; ++k) {
+    for (int k = 0; k < 4; ++k) {
         FloorSimulator sim(kFloor, sim_params(FloorScript::cross, 2.0));
-        SirConfig c = k == 2 ? SirConfig::improved() : legacy_improved();
+        SirConfig c = k == 3 ? SirConfig{} : k == 2 ? SirConfig::improved() : legacy_improved();
         c.particles = 500;
         c.footprint = k == 1;
         SirTracker tracker(kFloor, c);
