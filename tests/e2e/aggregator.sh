@@ -43,7 +43,7 @@ cp "$work/feet.txt" "$work/feet1.txt"
 check "niw track --filter runs on the same frames" test $? -eq 0
 sed 's/^/    /' "$work/table.txt"
 
-"$py" - "$work" <<'EOF' || fails=$((fails + 1))
+"$py" - "$work" <<'EOF' || { fails=$((fails + 1)); failed_checks+="FAIL the feet checks (above)"$'\n'; }
 import csv, math, sys
 work = sys.argv[1]
 bad = 0
@@ -102,15 +102,38 @@ check "the bad packets were counted (1 malformed, 1 bad length, 1 not finite: he
 check "and reported, one line each kind" test "$(grep -c 'error' "$work/agg.txt")" -le 3
 check "the tracker went on: /niw/foot kept coming" test "$(grep -c ' /niw/foot ' "$work/feet.txt")" -gt "$(grep -c ' /niw/foot ' "$work/feet1.txt")"
 # Motion capture: the same kind of walk with markers on both shoes (/niw/mocap/marker right
-# after each frame), 30% of the feet occluded at random: [niw/fuse] sends
+# after each frame; frames and markers straight to the aggregator, so that each frame's
+# markers arrive after it, as from one motion-capture-synchronised source), 30% of the feet occluded at random: [niw/fuse] sends
 # /niw/foot/fused left|right x y z yaw force, close to the truth (markers, 1 mm noise)
 # where the force tracker alone is not.
 cp "$work/feet.txt" "$work/feet2.txt"
-"$niw" sim floor --script cross --seconds 6 --rate 100 --noise 0.57 --seed 5 --udp "localhost:$listen" \
-  --mocap-udp "localhost:$agg" --occlusion 0.3 --truth "$work/truth3.csv" 2> "$work/sim3.txt"
+"$niw" sim floor --script cross --seconds 6 --rate 100 --noise 0.57 --seed 5 --udp "localhost:$agg" \
+  --mocap-udp "localhost:$agg" --occlusion 0.3 -o "$work/frames3.csv" --truth "$work/truth3.csv" 2> "$work/sim3.txt"
 check "the third stream stopped" wait_for_lines "$work/agg.txt" "stream stopped" 3 5
 sleep 0.3
-"$py" - "$work" <<'PYEOF' || fails=$((fails + 1))
+# A new stream after a pause is a new walker: the filters and the tracker start afresh
+# (without that the old walker's loads and cloud carried over, and the feet stayed metres
+# off for seconds), so they track it as well as `niw track` does on that stream alone.
+"$niw" track "$work/frames3.csv" --filter --improved --particles 1000 --seed 1 -o "$work/offline3.csv" 2>/dev/null
+"$py" - "$work" <<'EOF3' || { fails=$((fails + 1)); failed_checks+="FAIL the new walker's feet (above)"$'\n'; }
+import csv, math, sys
+work = sys.argv[1]
+skip = sum(1 for _ in open(f"{work}/feet2.txt"))
+msgs = [l.replace('"', "").split() for l in list(open(f"{work}/feet.txt"))[skip:] if " /niw/foot " in l]
+live = [[float(v) for m in pair for v in m[4:8]] for pair in zip(msgs[0::2], msgs[1::2])]
+offline = [[float(v) for v in r[1:9]] for r in list(csv.reader(open(f"{work}/offline3.csv")))[1:]]
+truth = [[float(v) for v in r[1:9]] for r in list(csv.reader(open(f"{work}/truth3.csv")))[1:]]
+def rms(est):  # over the frames with a true foot on the floor, that foot
+    tr = truth[len(truth) - len(est):]
+    e = [math.hypot(f[4 * k] - t[4 * k], f[4 * k + 1] - t[4 * k + 1]) for f, t in zip(est, tr) for k in (0, 1) if t[4 * k + 3]]
+    return math.sqrt(sum(x * x for x in e) / len(e)), len(e)
+(el, nl), (eo, no) = rms(live), rms(offline)
+ok = len(live) >= 500 and el <= 1.5 * eo + 0.05
+print(("ok   " if ok else "FAIL ") + f"after a pause the new walker is tracked afresh: {el:.2f} m rms with contact "
+      f"({nl} foot-frames; niw track on that stream alone {eo:.2f} m)")
+sys.exit(0 if ok else 1)
+EOF3
+"$py" - "$work" <<'PYEOF' || { fails=$((fails + 1)); failed_checks+="FAIL the fusion checks (above)"$'\n'; }
 import csv, math, sys
 work = sys.argv[1]
 skip = sum(1 for _ in open(f"{work}/feet2.txt"))
@@ -144,5 +167,6 @@ sys.exit(0 if ok and len(zs) > 1000 and ef < 0.03 and ef < et / 3 and -0.02 < mi
 PYEOF
 check "the data server printed no error" bash -c "! grep -qi error '$work/fs.txt'"
 kill $agg_pid $fs_pid 2>/dev/null
-if [ $fails -ne 0 ]; then sed 's/^/    agg | /' "$work/agg.txt" | tail -20; fi
+# on failure: the aggregator's last lines, then what failed (the runner shows the log's tail)
+if [ $fails -ne 0 ]; then sed 's/^/    agg | /' "$work/agg.txt" | tail -20; printf '%s' "$failed_checks"; fi
 exit $((fails > 0))

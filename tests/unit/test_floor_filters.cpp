@@ -183,6 +183,38 @@ TEST(FloorFilters, LowpassIsTheOnePoleLaw)
     EXPECT_NEAR(y[15], 63.2f, 1.0f);
 }
 
+TEST(FloorFilters, RestartForgetsTheLastStreamsLoadsNotTheOffsets)
+{
+    FilterConfig c;
+    c.rate_hz = 100.0;
+    c.lowpass_hz = 5.0;
+    c.median_window = 5;
+    c.gate_n = 0.0;
+    FrameFilter f(2, c);
+    // sensor 1 unloaded with an offset of 3 N (tared), sensor 0 loaded with 400 N
+    std::vector<float> frame{0.0f, 3.0f};
+    f.rezero();
+    f.process(frame);
+    for (int n = 0; n < 1000; ++n) frame = {400.0f, 3.0f}, f.process(frame);
+    ASSERT_NEAR(frame[0], 400.0f, 0.5f);
+    ASSERT_NEAR(f.offsets()[1], 3.0f, 0.05f);
+    // a new stream: the walker has gone; without restart() the median and the low-pass
+    // would carry 400 N on for several frames
+    f.restart();
+    frame = {0.0f, 3.0f};
+    f.process(frame);
+    EXPECT_NEAR(frame[0], 0.0f, 1e-6) << "the old load is forgotten at once";
+    EXPECT_NEAR(frame[1], 0.0f, 0.05f) << "the offset is kept";
+    EXPECT_NEAR(f.offsets()[1], 3.0f, 0.05f);
+    // and the filters run on as before: a step is low-passed again
+    for (int n = 0; n < 4; ++n) frame = {0.0f, 3.0f}, f.process(frame);
+    frame = {100.0f, 3.0f};
+    for (int n = 0; n < 3; ++n) f.process(frame), frame[0] = 100.0f;
+    f.process(frame);
+    EXPECT_GT(frame[0], 0.0f);
+    EXPECT_LT(frame[0], 100.0f) << "the low-pass still smooths";
+}
+
 TEST(FloorFilters, GateZeroesSmallValuesOfBothSigns)
 {
     FilterConfig c = passthrough();
@@ -286,6 +318,7 @@ TEST(FloorFilters, NoAllocationPerFrameOrReconfiguration)
             f.configure(c);
             f.rezero();
         }
+        if (n == 300) f.restart();
     }
     EXPECT_EQ(count.allocations(), 0u);
 }

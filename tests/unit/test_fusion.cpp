@@ -121,6 +121,12 @@ TEST(Fusion, SanityChecks)
     for (int k = 0; k < 100; ++k) f.force(t += 0.01, 1.15, 0.5, 0.0, true, 400.0);
     EXPECT_NEAR(f.last().x_m, 1.15, 0.01);
     EXPECT_NEAR(f.last().z_m, 0.0, 0.01);
+    // markers back after a second unseen, far from where the force estimate carried the
+    // filter: taken at once (nothing recent to call them a jump against)
+    const Eigen::Vector3d h3(2.0, 0.5, 0.02), t3(2.2, 0.5, 0.02);
+    EXPECT_TRUE(f.markers(t += 0.01, &h3, &t3));
+    EXPECT_NEAR(f.last().x_m, 2.1, 1e-9);
+    EXPECT_EQ(f.counters().resets, 2);
     // NaN markers are refused like ones below the floor
     const Eigen::Vector3d nan(NAN, 0.5, 0.02);
     EXPECT_FALSE(f.markers(t += 0.01, &nan, nullptr));

@@ -44,6 +44,7 @@ FrameFilter::FrameFilter(int sensors, const FilterConfig& config) : config_(conf
     last_out_.assign(n, 0.0f);
     last_in_.assign(n, std::numeric_limits<float>::quiet_NaN());
     tare_pending_.assign(n, 0);
+    restart_pending_.assign(n, 0);
     window_ = config.median_window;
     derive();
 }
@@ -151,7 +152,8 @@ void FrameFilter::process(std::span<float> frame)
             y = d;
         }
         // The state follows the input even while the low-pass is off (alpha 1), so that
-        // switching it on starts from the present value.
+        // switching it on starts from the present value; after restart() it starts there.
+        if (restart_pending_[k]) restart_pending_[k] = 0, lowpass_[k] = y;
         float lp = lowpass_[k] + a_lp * (y - lowpass_[k]);
         if (std::fabs(lp) < kFlush) lp = 0.0f;
         lowpass_[k] = lp;
@@ -161,6 +163,13 @@ void FrameFilter::process(std::span<float> frame)
         last_out_[k] = y;
     }
     if (++history_pos_ >= window_) history_pos_ = 0;
+}
+
+void FrameFilter::restart()
+{
+    std::fill(last_in_.begin(), last_in_.end(), std::numeric_limits<float>::quiet_NaN());
+    std::fill(last_out_.begin(), last_out_.end(), 0.0f);
+    std::fill(restart_pending_.begin(), restart_pending_.end(), uint8_t{1});
 }
 
 }  // namespace niw::floor

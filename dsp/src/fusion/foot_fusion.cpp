@@ -149,9 +149,13 @@ bool FootFusion::markers(double t, const Eigen::Vector3d* heel, const Eigen::Vec
         const Eigen::Vector3d d = p - x_.head<3>();
         double m2 = 0.0;
         for (int k = 0; k < 3; ++k) m2 += d(k) * d(k) / (P_(k, k) + config_.marker_sigma_m * config_.marker_sigma_m);
+        // markers back after more than marker_trust_s unseen (or the first ones after the
+        // force tracker started the filter): nothing recent to check them against, and they
+        // are far better than the force estimate; a jump only within a run of markers
+        const bool returning = t - marker_t_ > config_.marker_trust_s;
         if (std::sqrt(m2) > config_.gate_sigma && d.norm() > config_.jump_m) {
             ++counters_.jumps;
-            if (++pending_jumps_ < config_.accept_after) return false;
+            if (!returning && ++pending_jumps_ < config_.accept_after) return false;
             // the markers insist: the filter had drifted (a long occlusion), start on them
             ++counters_.resets;
             init(t, p, yaw);

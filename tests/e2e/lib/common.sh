@@ -4,10 +4,10 @@ top=${NIW_TOP:-$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)}
 niw=${NIW:-$top/build/bin/niw}
 lib=$top/tests/e2e/lib
 work=$(mktemp -d)
-fails=0
+fails=0 failed_checks=""
 check() {  # check NAME CONDITION...
   local name=$1; shift
-  if "$@"; then echo "ok   $name"; else echo "FAIL $name"; fails=$((fails + 1)); fi
+  if "$@"; then echo "ok   $name"; else echo "FAIL $name"; fails=$((fails + 1)); failed_checks+="FAIL $name"$'\n'; fi
 }
 # wait_for FILE PATTERN N SECONDS: FILE has N lines matching PATTERN within SECONDS.
 wait_for_lines() {

@@ -51,6 +51,11 @@ public:
     // Takes the next frame's raw readings as every sensor's offset (a manual tare; a
     // sensor whose next reading is dropped takes its first good one). Offsets start at 0.
     void rezero();
+    // A new stream from the same floor (the sensors restarted their frame count): the
+    // spike filter's window and the low-pass start again from each sensor's next reading,
+    // so nothing of the last stream's loads carries over; the offsets (the floor's
+    // calibration) are kept. No allocation.
+    void restart();
     std::span<const float> offsets() const { return offsets_; }
     int sensors() const { return static_cast<int>(offsets_.size()); }
     uint64_t nonfinite_values() const { return nonfinite_; }
@@ -69,6 +74,7 @@ private:
     std::vector<float> last_out_;
     std::vector<float> last_in_;             // last accepted reading, NaN before the first
     std::vector<uint8_t> tare_pending_;
+    std::vector<uint8_t> restart_pending_;   // restart(): the low-pass starts from the next reading
     int history_pos_ = 0;
     int window_ = 1;                         // median window the history is primed for
     uint32_t rezero_after_frames_ = 0;

@@ -9,7 +9,9 @@
 //   - a marker below the floor (z < -floor_tolerance_m) is refused;
 //   - a marker jump (innovation beyond gate_sigma standard deviations and jump_m) is
 //     refused, unless it repeats for accept_after updates in a row (then the filter resets
-//     onto the markers: they were right, the filter had drifted);
+//     onto the markers: they were right, the filter had drifted); markers that come back
+//     after more than marker_trust_s unseen are taken at once (a reset if they jumped:
+//     the force estimate that carried the filter meanwhile is the worse of the two);
 //   - force and markers that disagree (both in contact, farther apart than disagree_m) are
 //     counted; the force estimate is then not used (markers are trusted); nor, within
 //     marker_trust_s of the last markers, is a force estimate that far from the prediction
