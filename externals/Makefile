@@ -4,7 +4,7 @@ lib.name = niw
 class.sources = $(sort $(filter-out niw_pd.cpp, $(wildcard *.cpp)))
 cflags = -std=c++20 -I../dsp/include -I/usr/include/eigen3
 ldlibs = $(NIW_CORE_LIB) -lsndfile -lfftw3 -lpthread
-datafiles = $(wildcard ../help/*-help.pd) niw-meta.pd ../README.md ../LICENSE
+datafiles = $(wildcard ../help/*-help.pd) $(wildcard ../help/*.csv) niw-meta.pd ../README.md ../LICENSE
 PDLIBBUILDER_DIR = /usr/share/pd-lib-builder
 include $(PDLIBBUILDER_DIR)/Makefile.pdlibbuilder
 
