@@ -4,6 +4,6 @@
 # the demo's defaults.
 set -eu
 NIW_DEMO_SECONDS=4 "$NIW_TOP/tests/demo/run"
-for png in shoes/shoes.png floor/floor.png tracking/tracking.png navigation/navigation.png pavement/pavement.png; do
+for png in shoes/shoes.png floor/floor.png tracking/tracking.png navigation/navigation.png pavement/pavement.png eq/eq.png; do
   [ -s "$NIW_TOP/build/demo/$png" ] || { echo "no picture build/demo/$png"; exit 1; }
 done
