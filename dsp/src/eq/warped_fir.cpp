@@ -4,7 +4,11 @@
 // the allpass D), y[n] = sum_k c_k(n) s_k[n]. It runs stage by stage over a chunk of
 // samples rather than sample by sample: each stage's recursion is then independent of the
 // next one's, so the processor overlaps them, and the per-sample arithmetic (hence the
-// output) is the same for any chunking. The bank does the same four channels per vector.
+// output) is the same for any chunking. With steady taps four stages share one pass over
+// the chunk (fused_stages: the chunk is read and written once per four stages, and their
+// four recursions overlap), with every operation and the order of the sums unchanged, so
+// the output is bit for bit that of single stages. The bank does the same four channels
+// per vector.
 #include "niw/eq/warped_fir.hpp"
 
 #include <algorithm>
@@ -33,6 +37,42 @@ void check_taps(std::span<const double> taps, std::size_t max_taps)
 inline double ramp_tap(double target, double diff, std::size_t left_after)
 {
     return target + diff * static_cast<double>(left_after);
+}
+
+// N stages k .. k+N-1 of the chain in one pass over the chunk, with steady taps: the
+// chunk is read and written once instead of N times, and the N recursions overlap. Each
+// stage's arithmetic, and the order of the additions into y, is that of N single passes,
+// so the samples are the same to the bit. z[j] holds s_j[n-1]; z[k+N-1] is the next
+// stage's starting point and is only written here when k+N-1 is the last stage.
+// Four at a time measured best (6 and 8 run out of SSE registers).
+constexpr std::size_t kFused = 4;
+
+template <std::size_t N, class V, class C>
+inline void fused_stages(std::size_t k, std::size_t K, std::size_t m, C lam, V* a, V* y, V* z, const V* cur,
+                         std::size_t stride, std::size_t g)
+{
+    V zz[N + 1], cc[N];
+#pragma GCC unroll 16
+    for (std::size_t j = 0; j <= N; ++j) zz[j] = z[(k - 1 + j) * stride + g];
+#pragma GCC unroll 16
+    for (std::size_t j = 0; j < N; ++j) cc[j] = cur[(k + j) * stride + g];
+    for (std::size_t i = 0; i < m; ++i) {
+        V x = a[i * stride + g];
+        V acc = y[i * stride + g];
+#pragma GCC unroll 16
+        for (std::size_t j = 0; j < N; ++j) {
+            const V v = zz[j] + lam * (zz[j + 1] - x);
+            zz[j] = x;
+            x = v;
+            acc += cc[j] * v;
+        }
+        zz[N] = x;
+        a[i * stride + g] = x;
+        y[i * stride + g] = acc;
+    }
+#pragma GCC unroll 16
+    for (std::size_t j = 0; j < N; ++j) z[(k - 1 + j) * stride + g] = zz[j];
+    if (k + N - 1 == K - 1) z[(k + N - 1) * stride + g] = zz[N];
 }
 
 }  // namespace
@@ -105,7 +145,10 @@ std::size_t WarpedFir::process(const float* in, float* out, std::size_t n) noexc
             return ramp ? static_cast<float>(ramp_tap(target_[k], diff_[k], ramp_left_ - i - 1)) : cur_[k];
         };
         for (std::size_t i = 0; i < m; ++i) y[i] = tap(0, i) * a[i];
-        for (std::size_t k = 1; k < K; ++k) {
+        std::size_t k0 = 1;
+        if (!ramp)
+            for (; k0 + kFused - 1 < K; k0 += kFused) fused_stages<kFused, float, float>(k0, K, m, lam, a, y, z, cur_.data(), 1, 0);
+        for (std::size_t k = k0; k < K; ++k) {
             float prev_in = z[k - 1];
             float prev = z[k];
             if (ramp) {
@@ -219,6 +262,7 @@ std::size_t WarpedFirBank::process(const float* const* in, float* const* out, st
     const std::size_t K = d.taps;
     const std::size_t C = static_cast<std::size_t>(channels_);
     const float lam = d.lambda;
+    const v4sf lamv = {lam, lam, lam, lam};
     std::size_t bad = 0, done = 0;
     v4sf* a = d.a.data();
     v4sf* y = d.y.data();
@@ -245,7 +289,11 @@ std::size_t WarpedFirBank::process(const float* const* in, float* const* out, st
             for (std::size_t i = 0; i < m; ++i)
                 y[i * G + g] = (ramp ? t + df * (left - static_cast<float>(i + 1)) : c) * a[i * G + g];
         }
-        for (std::size_t k = 1; k < K; ++k) {
+        std::size_t k0 = 1;
+        if (!ramp)
+            for (; k0 + kFused - 1 < K; k0 += kFused)
+                for (std::size_t g = 0; g < G; ++g) fused_stages<kFused, v4sf, v4sf>(k0, K, m, lamv, a, y, z, d.cur.data(), G, g);
+        for (std::size_t k = k0; k < K; ++k) {
             for (std::size_t g = 0; g < G; ++g) {
                 v4sf prev_in = z[(k - 1) * G + g];
                 v4sf prev = z[k * G + g];
