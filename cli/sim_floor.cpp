@@ -144,7 +144,9 @@ Output:
   --udp HOST[:PORT]   stream /niw/floor/frame (i frame number from 0, then 144 f) to
                       HOST, port 9000 unless given, paced in real time against the
                       monotonic clock (absolute deadlines n / rate); CSV outputs are
-                      written as well if asked for
+                      written as well if asked for. Repeat it to send every datagram
+                      to several places (e.g. the data servers of a distributed
+                      floor, each serving part of the tiles), in the order given
   --per-tile          with --udp: send 36 /niw/floor/tile messages per frame instead
                       (i row, i col, 4 f in corner order 00, 01, 10, 11), rows then cols
 
@@ -157,9 +159,9 @@ constexpr int kDefaultPort = 9000;
 
 struct Options {
     sim::FloorSimParams sim;
-    std::string out, truth, truth2, centroids, total, events, udp_host, mocap;
+    std::string out, truth, truth2, centroids, total, events, mocap;
+    std::vector<std::pair<std::string, int>> udp_to;  // --udp, each HOST, PORT
     sim::MocapParams mocap_params;
-    int udp_port = kDefaultPort;
     std::string mocap_host;
     int mocap_port = 9001;  // the aggregator's
     bool udp = false, per_tile = false, mocap_udp = false;
@@ -271,7 +273,10 @@ Options parse(int argc, char** argv)
         } else if (take_option(argc, argv, i, "--centroids", v)) {
             o.centroids = v;
         } else if (take_option(argc, argv, i, "--udp", v)) {
-            parse_host_port("--udp", v, o.udp_host, o.udp_port);
+            std::string host;
+            int port = kDefaultPort;
+            parse_host_port("--udp", v, host, port);
+            o.udp_to.emplace_back(host, port);
             o.udp = true;
         } else if (a == "--per-tile") {
             o.per_tile = true;
@@ -518,8 +523,15 @@ int sim_floor(int argc, char** argv)
     }
     sim::FloorSimulator& sim = *made;
 
-    std::unique_ptr<UdpSender> udp;
-    if (o.udp) udp = std::make_unique<UdpSender>(o.udp_host, o.udp_port);
+    std::vector<std::unique_ptr<UdpSender>> udp_to;
+    for (const auto& [host, port] : o.udp_to) udp_to.push_back(std::make_unique<UdpSender>(host, port));
+    const bool udp = !udp_to.empty();
+    // one datagram to every --udp destination: ok if every send went through
+    const auto send_all = [&](std::span<const uint8_t> b) {
+        bool ok = true;
+        for (auto& u : udp_to) ok = u->send(b) && ok;
+        return ok;
+    };
 
     Outputs out;
     std::string header = "t";
@@ -598,7 +610,7 @@ int sim_floor(int argc, char** argv)
             w.add_int(static_cast<int32_t>(n));
             for (float v : frame) w.add_float(v);
             w.end_message();
-            ok = w.ok() && udp->send(w.bytes());
+            ok = w.ok() && send_all(w.bytes());
             ++datagrams;
             failed += !ok;
         } else {
@@ -611,7 +623,7 @@ int sim_floor(int argc, char** argv)
                     for (int k = 0; k < 4; ++k)
                         w.add_float(frame[static_cast<std::size_t>(g.sensor_index(r, c, k >> 1, k & 1))]);
                     w.end_message();
-                    const bool one = w.ok() && udp->send(w.bytes());
+                    const bool one = w.ok() && send_all(w.bytes());
                     ++datagrams;
                     failed += !one;
                     ok = ok && one;

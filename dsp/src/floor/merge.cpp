@@ -38,6 +38,14 @@ ContactMerger::ContactMerger(const MergeConfig& c) : config_(c)
     births_next_.reserve(n);
 }
 
+void ContactMerger::configure(const MergeConfig& c)
+{
+    if (const char* why = validate(c)) throw std::invalid_argument(why);
+    if (c.sources != config_.sources || c.max_contacts != config_.max_contacts)
+        throw std::invalid_argument("merge: the number of servers and contacts per server are fixed at creation");
+    config_ = c;
+}
+
 double ContactMerger::birth_of(uint32_t id, double t) const
 {
     for (const Birth& b : births_)

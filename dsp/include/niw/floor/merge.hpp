@@ -42,6 +42,10 @@ public:
     // The merged contacts as of t_s (servers quiet for more than stale_s left out).
     std::span<const Contact> merged(double t_s);
     uint32_t next_id() const { return next_id_; }
+    const MergeConfig& config() const { return config_; }
+    // New distances and times (the same sources and max_contacts: std::invalid_argument
+    // otherwise, or for a bad value); the contacts and ids go on. Allocates nothing.
+    void configure(const MergeConfig& c);
     void clear();
 
 private:
