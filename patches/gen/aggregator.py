@@ -11,6 +11,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from pdpatch import Canvas, ports_settings, pressure_map_cells, pressure_map_driver, stream_status  # noqa: E402
 
 DOTS = 16                  # particles drawn per foot
+SERVERS = 2                # data servers of a distributed floor: [niw/merge SERVERS]
 MX, MY, C = 620, 360, 24   # the map's place on the main canvas, cell size
 SPAN = 12 * C              # the map's width in pixels: 1.8288 m
 
@@ -22,7 +23,7 @@ def px(v, y=False):
 
 settings = ports_settings(
     "aggregator", 9001, "/niw/floor/frame (and what floor-server.pd forwards)",
-    [(2, 9002, "aggregator-clients", "\\$0-clients", "/niw/foot")])
+    [(2, 9002, "aggregator-clients", "\\$0-clients", "/niw/foot (and the merged /niw/contact)")])
 status = stream_status("aggregator", "[niw/floor] and [niw/feet]", "\\$0-feet-status", ["tracking"])
 
 # ---------------------------------------------------------------- map driver (subpatch)
@@ -119,6 +120,7 @@ for name, what in [
         ("aggregator-rate HZ", "the frame rate for the filters and the tracker (default 100)"),
         ("aggregator-tracker MESSAGE", "a setting for [niw/feet]: particles 2000 \\, improved 0 \\, seed 7 ..."),
         ("aggregator-filter MESSAGE", "a setting for [niw/floor]: median 5 \\, lowpass 20 \\, tare ..."),
+        ("aggregator-merge MESSAGE", "a setting for [niw/merge]: distance 0.25 \\, reach 0.35 \\, stale 0.1 \\, status ..."),
         ("aggregator-status bang", "one status line on the console now"),
 ]:
     m.text(20, y, name)
@@ -129,7 +131,11 @@ m.text(10, y + 4, "Other /niw/... packets on the same port (/niw/contact \\, /ni
        "aggregator-osc for other parts of the aggregator \\; the frames go to [niw/floor] \\, "
        "which counts malformed packets and reports them at most once a second. When "
        "/niw/mocap/marker arrives (heel and toe markers: ids 1 2 left \\, 3 4 right) [niw/fuse] "
-       "fuses them with the tracked feet: /niw/foot/fused left|right x y z yaw force.", 130)
+       "fuses them with the tracked feet: /niw/foot/fused left|right x y z yaw force. A distributed "
+       f"floor: data servers 1..{SERVERS} (floor-server-source S \\, each serving part of the tiles) "
+       "send /niw/server/frame \\, contact and alive tagged with S \\; [niw/merge] makes one set of "
+       "contacts of them \\, sent on as /niw/contact and /niw/contacts/alive to the clients (and to "
+       "[niw/fuse]).", 130)
 
 X, Y = 10, 360
 m.text(X, Y - 25, "the chain")
@@ -140,7 +146,7 @@ tp = m.obj(X, Y + 60, "t a a")
 # anything else (frames, and malformed bytes) to [niw/floor]
 sp6 = m.obj(X + 200, Y + 90, "list split 6")
 sp5 = m.obj(X + 200, Y + 120, "list split 5")
-is_other = m.obj(X + 200, Y + 150, "expr $f1 == 99 || $f1 == 109")
+is_other = m.obj(X + 200, Y + 150, "expr $f1 == 99 || $f1 == 109 || $f1 == 115")
 not_other = m.obj(X + 330, Y + 180, "== 0")
 short = m.msg(X + 330, Y + 120, "0")
 gate_floor = m.obj(X, Y + 210, "spigot 1")
@@ -188,7 +194,7 @@ m.chain(osp, ost, oso)
 # the fusion: /niw/mocap/marker, the floor's contacts and the tracker's feet -> [niw/fuse]
 FX, FY = X + 620, Y + 330
 orn = m.obj(FX, FY, "route niw")
-ork = m.obj(FX, FY + 25, "route mocap contact contacts")
+ork = m.obj(FX, FY + 25, "route mocap contact contacts server")
 orm = m.obj(FX, FY + 55, "route marker")
 opm = m.obj(FX, FY + 85, "list prepend marker")
 opc = m.obj(FX + 160, FY + 55, "list prepend contact")
@@ -209,6 +215,23 @@ m.wire(ork, 2, ora)
 m.wire(ora, 0, opa)
 m.wire(opa, 0, otr)
 m.wire(fro, 1, fpr)
+# a distributed floor: the data servers' tagged contacts -> [niw/merge] -> /niw/contact and
+# /niw/contacts/alive to the clients, and into the fusion
+MX2, MY2 = FX + 330, FY + 115
+mrg = m.obj(MX2, MY2, f"niw/merge {SERVERS}")
+rmg = m.obj(MX2 + 150, MY2 - 30, "r aggregator-merge")
+m.text(MX2 + 130, MY2, "the servers' contacts: one set of ids", 20)
+mro = m.obj(MX2, MY2 + 35, "route contact alive")
+mof1 = m.obj(MX2, MY2 + 65, "oscformat -f ifff niw contact")
+mof2 = m.obj(MX2 + 120, MY2 + 95, f"oscformat -f {'i' * 64} niw contacts alive, f 24")
+mpr = m.obj(MX2 + 150, MY2 + 35, "print aggregator-merge")
+m.wire(ork, 3, mrg)
+m.wire(rmg, 0, mrg)
+m.wire(mrg, 0, mro)
+m.wire(mrg, 0, otr)
+m.wire(mrg, 1, mpr)
+m.wire(mro, 0, mof1)
+m.wire(mro, 1, mof2)
 m.wire(fpr, 0, fof)
 for r in (rfs, rrt, rsq):
     m.wire(r, 0, fl)
@@ -228,6 +251,8 @@ m.wire(pl, 0, of)
 m.wire(prr, 0, of)
 m.wire(of, 0, ns)
 m.wire(fof, 0, ns)
+m.wire(mof1, 0, ns)
+m.wire(mof2, 0, ns)
 m.wire(ft, 0, fu)  # the tracker's feet into the fusion
 m.wire(rcl, 0, ns)
 m.wire(ft, 1, info)

@@ -110,6 +110,9 @@ for name, what in [
         ("floor-server-forward 0|1", "pass the frames on to the aggregator (default 1)"),
         ("floor-server-filter MESSAGE", "a setting for [niw/floor]: median 5 \\, lowpass 20 \\, tare ..."),
         ("floor-server-contacts MESSAGE", "a setting for [niw/contacts]: threshold 30 \\, reach 0.3 ..."),
+        ("floor-server-tiles FIRST LAST", "serve only tiles FIRST..LAST (r * 6 + c \\; a distributed floor: 0 17 and 18 35)"),
+        ("floor-server-idbase N", "new contacts' ids count up from N (e.g. 1000000 on a second server)"),
+        ("floor-server-source S", "S = 1.. : data server S of a distributed floor: /niw/server/* to the aggregator's [niw/merge] \\; 0: /niw/contact (default)"),
         ("floor-server-status bang", "one status line on the console now"),
 ]:
     m.text(20, y, name)
@@ -119,7 +122,7 @@ m.text(10, y + 4, "The console: one line per setting \\, and frames N lost N lat
        "nonfinite N malformed N unknown N incomplete N contacts N nextid N when a stream starts "
        "\\, every 10 s while it runs \\, and when it stops.", 130)
 
-X, Y = 10, 345
+X, Y = 10, 420
 m.text(X, Y - 25, "the chain")
 rl = m.obj(X, Y, "r \\$0-listen")
 nr = m.obj(X, Y + 30, "netreceive -u -b")
@@ -141,7 +144,7 @@ rsq = m.obj(X + 320, Y + 115, "r \\$0-status-request")
 tt = m.obj(X, Y + 280, "t a a a")
 sct = m.obj(X + 170, Y + 310, "s \\$0-contacts")
 tu = m.obj(X, Y + 320, "niw/tuio")
-ro = m.obj(X + 90, Y + 350, "route contact alive")
+ro = m.obj(X + 90, Y + 350, "route contact alive frame")
 of1 = m.obj(X + 90, Y + 380, "oscformat -f ifff niw contact")
 of2 = m.obj(X + 250, Y + 410, f"oscformat -f {'i' * 64} niw contacts alive, f 24")
 rag = m.obj(X + 200, Y + 470, "r \\$0-aggregator")
@@ -166,10 +169,66 @@ m.wire(ct, 0, tt)
 m.wire(tt, 0, tu)
 m.wire(tt, 1, ro)
 m.wire(tt, 2, sct)
-m.wire(ro, 0, of1)
-m.wire(ro, 1, of2)
+# plain (/niw/contact, /niw/contacts/alive) or, as data server S of a distributed floor,
+# tagged with S (/niw/server/frame i S i N, /niw/server/contact i S i id f x f y f force,
+# /niw/server/alive i S i ids...) for the aggregator's [niw/merge]
+SX = X + 620
+m.text(SX, Y + 300, "floor-server-source S: 0 plain \\, 1.. tagged /niw/server/* for [niw/merge]", 40)
+rsrc = m.obj(SX, Y + 350, "r floor-server-source")
+tsrc = m.obj(SX, Y + 380, "t f f f f")
+plain_on = m.obj(SX + 250, Y + 410, "== 0")
+tag_on = m.obj(SX + 200, Y + 440, "!= 0")
+msrc = m.msg(SX + 300, Y + 470, "contacts as data server \\$1 of a distributed floor (/niw/server/*) \\, or 0: plain /niw/contact")
+psrc = m.obj(SX + 300, Y + 500, "print floor-server")
+m.chain(rsrc, tsrc)
+m.wire(tsrc, 3, msrc)
+m.wire(msrc, 0, psrc)
+m.wire(tsrc, 2, plain_on)
+m.wire(tsrc, 1, tag_on)
+sp_pc = m.obj(X + 90, Y + 380 - 0, "spigot 1")
+sp_pa = m.obj(X + 250, Y + 380, "spigot 1")
+m.wire(ro, 0, sp_pc)
+m.wire(ro, 1, sp_pa)
+m.wire(plain_on, 0, sp_pc, 1)
+m.wire(plain_on, 0, sp_pa, 1)
+# [oscformat] boxes one line lower
+tagged = []
+for k, (outlet, fmt, addr) in enumerate(((0, "iifff", "niw server contact"), (1, "i" * 66 + ", f 24", "niw server alive"),
+                                         (2, "ii", "niw server frame"))):
+    x = SX + 150 * k
+    sp = m.obj(x, Y + 530, "spigot 0")
+    lp = m.obj(x, Y + 560, "list prepend 0")
+    fmt_, width = (fmt.split(", ") + [None])[:2]
+    of = m.obj(x, Y + 590, f"oscformat -f {fmt_} {addr}" + (f", {width}" if width else ""))
+    m.wire(ro, outlet, sp)
+    m.wire(tag_on, 0, sp, 1)
+    m.chain(sp, lp, of)
+    m.wire(tsrc, 0, lp, 1)
+    tagged.append(of)
+m.wire(sp_pc, 0, of1)
+m.wire(sp_pa, 0, of2)
 m.wire(of1, 0, na)
 m.wire(of2, 0, na)
+for of in tagged:
+    m.wire(of, 0, na)
+# the tile range and the id base
+TX, TY = SX, Y + 650
+m.text(TX, TY - 25, "a part of the floor (floor-server-tiles) \\, the ids (floor-server-idbase)")
+rti = m.obj(TX, TY, "r floor-server-tiles")
+mti = m.msg(TX, TY + 30, "tiles \\$1 \\$2")
+pti = m.msg(TX + 170, TY + 30, "serving tiles \\$1 to \\$2")
+rib = m.obj(TX, TY + 70, "r floor-server-idbase")
+mib = m.msg(TX, TY + 100, "idbase \\$1")
+pib = m.msg(TX + 170, TY + 100, "new contacts' ids from \\$1")
+pts = m.obj(TX + 170, TY + 130, "print floor-server")
+m.chain(rti, mti, fl)
+m.wire(rti, 0, pti)
+m.wire(pti, 0, pts)
+m.chain(rib, mib, ct)
+fib = m.obj(TX + 170, TY + 70, "makefilename %d")  # 1000000, not 1e+06
+m.wire(rib, 0, fib)
+m.wire(fib, 0, pib)
+m.wire(pib, 0, pts)
 m.wire(rag, 0, na)
 # the frames on to the aggregator's feet tracker (patches/aggregator.pd), unchanged,
 # unless floor-server-forward 0
