@@ -23,7 +23,7 @@ def px(v, y=False):
 
 settings = ports_settings(
     "aggregator", 9001, "/niw/floor/frame (and what floor-server.pd forwards)",
-    [(2, 9002, "aggregator-clients", "\\$0-clients", "/niw/foot (and the merged /niw/contact)")])
+    [(2, 9002, "aggregator-clients", "\\$0-clients", "/niw/foot")])
 status = stream_status("aggregator", "[niw/floor] and [niw/feet]", "\\$0-feet-status", ["tracking"])
 
 # ---------------------------------------------------------------- map driver (subpatch)
