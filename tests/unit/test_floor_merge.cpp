@@ -147,4 +147,18 @@ TEST(FloorMerge, BadSettingsAndSources)
     m.update(0, 0.0, std::span<const fl::Contact>(&x, 1));
     EXPECT_EQ(m.merged(0.05).size(), 1u);
     EXPECT_EQ(m.merged(0.5).size(), 0u);
+    // settings change live; the number of servers and contacts per server do not
+    fl::MergeConfig live = m.config();
+    live.stale_s = 1.0;
+    m.configure(live);
+    EXPECT_EQ(m.config().stale_s, 1.0);
+    m.update(0, 0.6, std::span<const fl::Contact>(&x, 1));
+    EXPECT_EQ(m.merged(1.5).size(), 1u);
+    live.merge_m = 0;
+    EXPECT_THROW(m.configure(live), std::invalid_argument);
+    live = m.config();
+    live.sources = 3;
+    EXPECT_THROW(m.configure(live), std::invalid_argument);
+    EXPECT_EQ(m.config().sources, 2);
+    EXPECT_EQ(m.config().stale_s, 1.0);
 }
