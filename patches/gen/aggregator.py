@@ -137,7 +137,7 @@ m.text(10, y + 4, "Other /niw/... packets on the same port (/niw/contact \\, /ni
        "contacts of them \\, sent on as /niw/contact and /niw/contacts/alive to the clients (and to "
        "[niw/fuse]).", 130)
 
-X, Y = 10, 360
+X, Y = 10, 420
 m.text(X, Y - 25, "the chain")
 rl = m.obj(X, Y, "r \\$0-listen")
 nr = m.obj(X, Y + 30, "netreceive -u -b")

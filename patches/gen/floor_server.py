@@ -122,7 +122,7 @@ m.text(10, y + 4, "The console: one line per setting \\, and frames N lost N lat
        "nonfinite N malformed N unknown N incomplete N contacts N nextid N when a stream starts "
        "\\, every 10 s while it runs \\, and when it stops.", 130)
 
-X, Y = 10, 420
+X, Y = 10, 440
 m.text(X, Y - 25, "the chain")
 rl = m.obj(X, Y, "r \\$0-listen")
 nr = m.obj(X, Y + 30, "netreceive -u -b")
