@@ -15,6 +15,8 @@ int navigate(int argc, char** argv);    // niw navigate
 int locate(int argc, char** argv);      // niw locate
 int sim_pavement(int argc, char** argv);  // niw sim pavement
 int eq_design(int argc, char** argv);    // niw eq design
+int eq_sweep(int argc, char** argv);     // niw eq sweep
+int eq_measure(int argc, char** argv);   // niw eq measure
 int sim_tile(int argc, char** argv);     // niw sim tile
 
 }  // namespace niw::cli
