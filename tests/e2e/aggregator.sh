@@ -46,11 +46,7 @@ sed 's/^/    /' "$work/table.txt"
 "$py" - "$work" <<'EOF' || { fails=$((fails + 1)); failed_checks+="FAIL the feet checks (above)"$'\n'; }
 import csv, math, sys
 work = sys.argv[1]
-bad = 0
-def check(name, ok):
-    global bad
-    print(("ok   " if ok else "FAIL ") + name)
-    bad += 0 if ok else 1
+from checks import check, done
 
 msgs = [l.replace('"', "").split() for l in open(f"{work}/feet1.txt") if " /niw/foot " in l]
 check("every /niw/foot is s f f f i", all(m[2] == "sfffi" and m[3] in ("left", "right") for m in msgs))
@@ -71,7 +67,7 @@ check(f"the same feet as niw track offline (largest difference {worst:.2g}, floa
       worst < 1e-3 and contact_diff == 0)
 check("no NaN or infinite value reached a client",
       all(math.isfinite(float(v)) for m in msgs for v in m[4:7]))
-sys.exit(1 if bad else 0)
+done()
 EOF
 
 # Bad input straight to the aggregator: a malformed packet, a frame of 143 values, a frame

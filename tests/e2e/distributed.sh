@@ -121,11 +121,7 @@ fi
 "$py" - "$work" <<'EOF' || fails=$((fails + 1))
 import csv, math, sys
 work = sys.argv[1]
-bad = 0
-def check(name, ok):
-    global bad
-    print(("ok   " if ok else "FAIL ") + name)
-    bad += 0 if ok else 1
+from checks import check, done
 
 def frames(path):
     """The /niw/contact ... /niw/contacts/alive stream as a list of frames {id: (x, y, f)}."""
@@ -215,7 +211,7 @@ both = {rid for rid, h in life.items() if h == {True, False}}
 handed = {rid for rid, h in only.items() if h == {True, False}}
 check(f"ids persist across the boundary: {len(both)} feet stood on both halves, {len(handed)} went from one "
       f"half's tiles only to the other's only; each one merged id all along", len(both) >= 4 and one_one)
-sys.exit(1 if bad else 0)
+done()
 EOF
 
 for f in s1 s2 ref agg; do

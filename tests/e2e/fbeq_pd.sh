@@ -39,11 +39,7 @@ import pdrun
 
 work = sys.argv[1]
 rate = 48000
-bad = 0
-def check(name, ok):
-    global bad
-    print(("ok   " if ok else "FAIL ") + name)
-    bad += 0 if ok else 1
+from checks import check, done
 
 def wav(name, x):
     p = os.path.join(work, name)
@@ -211,7 +207,7 @@ b2 = r["b"][19200:19200 + 12000]
 check("the second instance took its own new gains (its response differs from the first's)", np.max(np.abs(b2 - a2)) > 0.01)
 eb = np.max(np.abs(db(response(b2, centres[1:-1])) - np.array(hi[1:-1])))
 check(f"and they are its gains at the band centres within 0.01 dB ({eb:.5f})", eb < 0.01)
-sys.exit(1 if bad else 0)
+done()
 EOF
 echo "fbeq_pd: $fails failed"
 [ "$fails" -eq 0 ]

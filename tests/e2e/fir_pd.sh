@@ -30,11 +30,7 @@ import pdrun
 
 work = sys.argv[1]
 rate = 48000
-bad = 0
-def check(name, ok):
-    global bad
-    print(("ok   " if ok else "FAIL ") + name)
-    bad += 0 if ok else 1
+from checks import check, done
 
 def wav(name, x):
     p = os.path.join(work, name)
@@ -120,7 +116,7 @@ for pat in [r"open .*missing.wav: no such file .*; keeping the previous filter",
 check(f"exactly {len(badmsgs)} error lines", con.count("error:") == len(badmsgs))
 q2 = r["q"][14400:14500]
 check("the second instance took its own new taps", q2[0] == 1 and q2[1] == -1 and not np.any(q2[2:]))
-sys.exit(1 if bad else 0)
+done()
 EOF
 echo "fir_pd: $fails failed"
 [ "$fails" -eq 0 ]

@@ -41,11 +41,7 @@ import numpy as np
 sys.path.insert(0, os.path.join(os.environ["NIW_TOP"], "tests", "e2e", "lib"))
 import pdrun
 work = sys.argv[1]
-bad = 0
-def check(name, ok):
-    global bad
-    print(("ok   " if ok else "FAIL ") + name)
-    bad += 0 if ok else 1
+from checks import check, done
 
 rows = list(csv.reader(open(f"{work}/frames.csv")))[1:]
 t = np.array([float(r[0]) for r in rows])
@@ -109,7 +105,7 @@ moved = sum(1 for u in ups if u > 1)
 check(f"36 equalisers reported; {moved} made new taps as their loads changed: at least the {len(stepped)} "
       f"stepped on, at most the {loaded} that ever carried 2.5 N", len(ups) == 36 and len(stepped) <= moved <= loaded)
 check("no error on the console", "error" not in con.lower())
-sys.exit(1 if bad else 0)
+done()
 EOF
 if [ $fails -ne 0 ]; then grep -v 'tile-loads.csv\|floor-haptics-eq' "$work/pd.txt" | tail -20 | sed 's/^/    pd | /'; fi
 echo "floor_haptics: $fails failed"

@@ -48,11 +48,7 @@ work, lib = sys.argv[1], sys.argv[2]
 sys.path.insert(0, lib)
 import osc
 
-bad = 0
-def check(name, ok):
-    global bad
-    print(("ok   " if ok else "FAIL ") + name)
-    bad += 0 if ok else 1
+from checks import check, done
 
 # oscdump: one /niw/contacts/alive per frame, after that frame's /niw/contact messages.
 frames, current = [], []
@@ -139,7 +135,7 @@ for b in bundles:
     fseq.append(msgs[-1][1][1])
 check("every bundle is valid TUIO 1.1 2Dcur (source, alive = set ids, fseq; positions 0..1)", ok)
 check("fseq increases by one per bundle", ok and all(b == a + 1 for a, b in zip(fseq, fseq[1:])))
-sys.exit(1 if bad else 0)
+done()
 EOF
 
 # 2) 1 kHz for 10 s: every frame arrives and is counted (frame numbers restart at 0).

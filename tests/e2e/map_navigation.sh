@@ -51,11 +51,7 @@ sleep 0.3
 "$py" - "$work" <<'EOF' || fails=$((fails + 1))
 import math, sys
 work = sys.argv[1]
-bad = 0
-def check(name, ok):
-    global bad
-    print(("ok   " if ok else "FAIL ") + name)
-    bad += 0 if ok else 1
+from checks import check, done
 def msgs(path):
     out = []
     for l in open(path):
@@ -80,7 +76,7 @@ check(f"magic-tape, switched live: past the tape it pans east ({len(east)} frame
       len(east) > 100 and all(abs(v[1]) < 0.15 for v in east))
 check("nothing else: /niw/nav/pan and /niw/nav/zoom only",
       all(a in ("/niw/nav/pan", "/niw/nav/zoom") for a, _ in msgs(f"{work}/nav.txt")))
-sys.exit(1 if bad else 0)
+done()
 EOF
 check "the bad paradigm: one line naming it" test "$(grep -c "paradigm teleport: not classic" "$work/map.txt")" -eq 1
 check "no other error" test "$(grep -ci error "$work/map.txt")" -eq 1

@@ -35,11 +35,7 @@ check "walking across the floor sets no pivot (sliding)" grep -q "pivots set 0" 
 "$py" - "$work" <<'EOF' || fails=$((fails + 1))
 import csv, math, sys
 work = sys.argv[1]
-bad = 0
-def check(name, ok):
-    global bad
-    print(("ok   " if ok else "FAIL ") + name)
-    bad += 0 if ok else 1
+from checks import check, done
 def rows(name):
     return [[float(v) for v in r] for r in list(csv.reader(open(f"{work}/{name}.csv")))[1:]]
 def between(rs, a, b):
@@ -92,7 +88,7 @@ check(f"classic: the zoom slider dragged up zooms in (zoom {zend:.2f}, 2.51 expe
 check("classic: zoom 1 until the slider is touched", all(r[3] == 1 for r in between(z, 0, 1.8)))
 c = rows("cross.bezel")
 check("walking across (bezel): no pan", all(r[1] == 0 and r[2] == 0 for r in c))
-sys.exit(1 if bad else 0)
+done()
 EOF
 
 # --- bad input: one line, exit 2 --------------------------------------------------------

@@ -3,6 +3,7 @@
 top=${NIW_TOP:-$(cd "$(dirname "${BASH_SOURCE[0]}")/../../.." && pwd)}
 niw=${NIW:-$top/build/bin/niw}
 lib=$top/tests/e2e/lib
+export PYTHONPATH="$lib${PYTHONPATH:+:$PYTHONPATH}"  # checks.py, pdrun.py, osc.py for the Python parts
 work=$(mktemp -d)
 fails=0 failed_checks=""
 check() {  # check NAME CONDITION...
