@@ -47,6 +47,29 @@ double refined_peak(const double* v, std::size_t n, bool interpolate)
     return peak;
 }
 
+// The raised-cosine band weight at f of the band lo..hi with edges `taper` hertz wide.
+double band_weight(double f, double lo, double hi, double taper)
+{
+    double w = f < lo || f > hi ? 0.0 : 1.0;
+    if (w > 0.0 && taper > 0.0) {
+        if (f < lo + taper) w = 0.5 * (1.0 - std::cos(std::numbers::pi * (f - lo) / taper));
+        else if (f > hi - taper) w = 0.5 * (1.0 - std::cos(std::numbers::pi * (hi - f) / taper));
+    }
+    return w;
+}
+
+// A channel's band energy from its weighted bins k0.. (Parseval over the Hermitian
+// spectrum of size p: bins other than DC and, for even p, Nyquist count twice).
+double band_energy(const std::complex<double>* v, std::size_t k0, std::size_t nb, std::size_t p)
+{
+    double e = 0.0;
+    for (std::size_t k = 0; k < nb; ++k) {
+        const std::size_t bin = k + k0;
+        e += (bin == 0 || (p % 2 == 0 && bin == p / 2) ? 1.0 : 2.0) * std::norm(v[k]);
+    }
+    return e / static_cast<double>(p);
+}
+
 }  // namespace
 
 std::string_view estimator_name(Estimator e)
@@ -79,6 +102,13 @@ const char* validate(const LocalizerConfig& c, double rate_hz)
     if (c.oversample < 1 || c.oversample > 16) return "oversample must be 1 to 16";
     for (int l : c.level_by_line)
         if (l < 0 || l > 1000) return "warning levels must be 0 to 1000";
+    if (!(c.outside_below >= 0.0 && c.outside_below <= 1.0)) return "the outside score must be 0 to 1";
+    if (c.outside_below > 0.0) {
+        if (!(c.outside_band_lo_hz >= 0.0) || !std::isfinite(c.outside_band_hi_hz) || !(c.outside_band_hi_hz > c.outside_band_lo_hz))
+            return "the outside band must have 0 <= low < high";
+        if (c.outside_band_lo_hz >= rate_hz / 2) return "the outside band's low edge must be below half the sample rate";
+        if (!(c.outside_weight >= 0.0 && c.outside_weight <= 100.0)) return "the outside band's weight must be 0 to 100";
+    }
     return nullptr;
 }
 
@@ -106,15 +136,7 @@ Localizer::Localizer(std::shared_ptr<const FootprintLibrary> lib, const Localize
     const std::size_t nb = k1_ - k0_ + 1;
     weight_.resize(nb);
     const double taper = c.taper * (hi - c.band_lo_hz);
-    for (std::size_t k = k0_; k <= k1_; ++k) {
-        const double f = static_cast<double>(k) * rate / static_cast<double>(p_);
-        double w = f < c.band_lo_hz || f > hi ? 0.0 : 1.0;
-        if (w > 0.0 && taper > 0.0) {
-            if (f < c.band_lo_hz + taper) w = 0.5 * (1.0 - std::cos(std::numbers::pi * (f - c.band_lo_hz) / taper));
-            else if (f > hi - taper) w = 0.5 * (1.0 - std::cos(std::numbers::pi * (hi - f) / taper));
-        }
-        weight_[k - k0_] = w;
-    }
+    for (std::size_t k = k0_; k <= k1_; ++k) weight_[k - k0_] = band_weight(static_cast<double>(k) * rate / static_cast<double>(p_), c.band_lo_hz, hi, taper);
 
     whiten_bins_ = c.whiten_hz > 0.0 ? static_cast<std::size_t>(std::llround(0.5 * c.whiten_hz * static_cast<double>(p_) / rate)) : 0;
     if (c.whiten_hz > 0.0) whiten_bins_ = std::max<std::size_t>(whiten_bins_, 1);
@@ -142,6 +164,37 @@ Localizer::Localizer(std::shared_ptr<const FootprintLibrary> lib, const Localize
     gather_.assign(4 * ch, 0.0);
     const int lines = lib_->lines(), cols = lib_->tile_cols();
     tiles_.assign(static_cast<std::size_t>(lines * cols), 0.0);
+
+    // The outside band: its bins, correlation length, band-weighted conjugated footprints.
+    if (c.outside_below > 0.0) {
+        const double ohi = std::min(c.outside_band_hi_hz, rate / 2);
+        ob_.k0 = static_cast<std::size_t>(std::floor(c.outside_band_lo_hz * static_cast<double>(p_) / rate));
+        ob_.k1 = std::min(p_ / 2, static_cast<std::size_t>(std::ceil(ohi * static_cast<double>(p_) / rate)));
+        ob_.m = std::min(p_, fft::good_size(16 * (ob_.k1 + 1)));
+        ob_.lags = lag * ob_.m / p_;
+        const std::size_t onb = ob_.k1 - ob_.k0 + 1;
+        const double otaper = c.taper * (ohi - c.outside_band_lo_hz);
+        ob_.weight.resize(onb);
+        for (std::size_t k = ob_.k0; k <= ob_.k1; ++k)
+            ob_.weight[k - ob_.k0] = band_weight(static_cast<double>(k) * rate / static_cast<double>(p_), c.outside_band_lo_hz, ohi, otaper);
+        ob_.inv = std::make_unique<fft::Inverse>(ob_.m);
+        ob_.prints_w.resize(static_cast<std::size_t>(prints_) * ch * onb);
+        ob_.prints_e.resize(static_cast<std::size_t>(prints_) * ch);
+        for (int i = 0; i < prints_; ++i)
+            for (std::size_t s = 0; s < ch; ++s) {
+                const std::span<const std::complex<double>> f = lib_->spectrum(i, static_cast<int>(s));
+                std::complex<double>* out = &ob_.prints_w[(static_cast<std::size_t>(i) * ch + s) * onb];
+                for (std::size_t k = ob_.k0; k <= ob_.k1; ++k) out[k - ob_.k0] = std::conj(f[k]) * ob_.weight[k - ob_.k0];
+                ob_.prints_e[static_cast<std::size_t>(i) * ch + s] = band_energy(out, ob_.k0, onb, p_);
+            }
+        ob_.x_w.resize(ch * onb);
+        ob_.x_e.resize(ch);
+        ob_.curve.assign(2 * ob_.lags + 3, 0.0);
+        out_scores_.assign(ch * static_cast<std::size_t>(corners_), 0.0);
+        for (int r = 0; r < lines; ++r)
+            for (int q = 0; q < cols; ++q)
+                if (r == 0 || r == lines - 1 || q == 0 || q == cols - 1) edge_tiles_.push_back(r * cols + q);
+    }
     for (int r = 0; r < lines; ++r)
         for (int q = 0; q < cols; ++q) {
             const int k[4] = {lib_->corner_index(r, q), lib_->corner_index(r, q + 1), lib_->corner_index(r + 1, q),
@@ -184,15 +237,12 @@ void Localizer::shape(std::complex<double>* bins, double* energy)
     // The band's weights, and each channel's band energy (Parseval over the Hermitian
     // spectrum: bins other than DC and, for even P, Nyquist count twice).
     for (std::size_t s = 0; s < ch; ++s) {
-        double e = 0.0;
         for (std::size_t k = 0; k < nb; ++k) {
             const double g = weight_[k] * (whiten_bins_ > 0 ? power_[k] : 1.0);
             std::complex<double>& v = bins[s * nb + k];
             v = {v.real() * g, v.imag() * g};
-            const std::size_t bin = k + k0_;
-            e += (bin == 0 || (p_ % 2 == 0 && bin == p_ / 2) ? 1.0 : 2.0) * std::norm(v);
         }
-        energy[s] = e / static_cast<double>(p_);
+        energy[s] = band_energy(&bins[s * nb], k0_, nb, p_);
     }
 }
 
@@ -217,6 +267,15 @@ std::size_t Localizer::correlate(std::span<const float> window)
         fwd_->run();
         const std::complex<double>* x = fwd_->out();
         std::copy(x + k0_, x + k1_ + 1, &x_w_[s * nb]);
+        if (ob_.inv) {
+            const std::size_t onb = ob_.k1 - ob_.k0 + 1;
+            std::complex<double>* o = &ob_.x_w[s * onb];
+            for (std::size_t k = 0; k < onb; ++k) {
+                const double g = ob_.weight[k];
+                o[k] = {x[ob_.k0 + k].real() * g, x[ob_.k0 + k].imag() * g};
+            }
+            ob_.x_e[s] = band_energy(o, ob_.k0, onb, p_);
+        }
     }
     shape(x_w_.data(), x_e_.data());
     for (int i = 0; i < prints_; ++i)
@@ -227,6 +286,18 @@ std::size_t Localizer::correlate(std::span<const float> window)
             double sum = 0.0;
             for (int i : takes) sum += peaks_[static_cast<std::size_t>(i) * ch + s];
             scores_[s * static_cast<std::size_t>(corners_) + static_cast<std::size_t>(q)] = sum / static_cast<double>(takes.size());
+        }
+    }
+    if (ob_.inv) {
+        for (int i = 0; i < prints_; ++i)
+            for (std::size_t s = 0; s < ch; ++s) peaks_[static_cast<std::size_t>(i) * ch + s] = outside_peak(static_cast<int>(s), i);
+        for (int q = 0; q < corners_; ++q) {
+            const std::span<const int> takes = lib_->takes(q);
+            for (std::size_t s = 0; s < ch; ++s) {
+                double sum = 0.0;
+                for (int i : takes) sum += peaks_[static_cast<std::size_t>(i) * ch + s];
+                out_scores_[s * static_cast<std::size_t>(corners_) + static_cast<std::size_t>(q)] = sum / static_cast<double>(takes.size());
+            }
         }
     }
     return bad;
@@ -269,6 +340,36 @@ double Localizer::ncc_peak(int channel, int footprint)
     if (!cfg_.signed_peak)
         for (std::size_t i = 0; i < n; ++i) c[i] = std::fabs(c[i]);
     return refined_peak(c, n, cfg_.interpolate);
+}
+
+double Localizer::outside_peak(int channel, int footprint)
+{
+    // As ncc_curve() and ncc_peak(), in the outside band.
+    const std::size_t ch = static_cast<std::size_t>(sensors_), nb = ob_.k1 - ob_.k0 + 1, s = static_cast<std::size_t>(channel);
+    const std::ptrdiff_t l = static_cast<std::ptrdiff_t>(ob_.lags);
+    const double ex = ob_.x_e[s], ef = ob_.prints_e[static_cast<std::size_t>(footprint) * ch + s];
+    if (!(ex > 0.0) || !(ef > 0.0)) return 0.0;
+    std::complex<double>* y = ob_.inv->in();
+    const std::size_t half = ob_.m / 2;
+    std::fill(y, y + ob_.k0, std::complex<double>{});
+    const std::complex<double>* a = &ob_.x_w[s * nb];
+    const std::complex<double>* b = &ob_.prints_w[(static_cast<std::size_t>(footprint) * ch + s) * nb];
+    for (std::size_t k = 0; k < nb; ++k) {
+        const double re = a[k].real() * b[k].real() - a[k].imag() * b[k].imag();
+        const double im = a[k].real() * b[k].imag() + a[k].imag() * b[k].real();
+        y[ob_.k0 + k] = {re, im};
+    }
+    if (ob_.k1 + 1 <= half) std::fill(y + ob_.k1 + 1, y + half + 1, std::complex<double>{});
+    ob_.inv->run();
+    const double* r = ob_.inv->out();
+    const double norm = 1.0 / (static_cast<double>(p_) * std::sqrt(ex * ef));
+    const std::ptrdiff_t m = static_cast<std::ptrdiff_t>(ob_.m);
+    double* c = ob_.curve.data();
+    for (std::ptrdiff_t j = -l - 1; j <= l + 1; ++j) {
+        const double v = r[static_cast<std::size_t>(((j % m) + m) % m)] * norm;
+        c[j + l + 1] = cfg_.signed_peak ? v : std::fabs(v);
+    }
+    return refined_peak(c, ob_.curve.size(), cfg_.interpolate);
 }
 
 double tile_score(Estimator e, std::span<double> s, std::size_t sensors)
@@ -326,6 +427,26 @@ StepEstimate Localizer::estimate(Estimator e)
     r.y_m = tile_y_[best];
     r.score = tiles_[best];
     r.confidence = r.score > 0.0 ? std::clamp(1.0 - second / r.score, 0.0, 1.0) : 0.0;
+    if (ob_.inv && r.score < cfg_.outside_below && !edge_tiles_.empty()) {
+        // Outside: the edge tile best by main + weight x outside-band score.
+        std::size_t edge = static_cast<std::size_t>(edge_tiles_[0]);
+        double edge_v = -1e300;
+        for (int t : edge_tiles_) {
+            const int* k = &tile_corners_[4 * static_cast<std::size_t>(t)];
+            for (std::size_t s = 0; s < ch; ++s)
+                for (std::size_t j = 0; j < 4; ++j) gather_[4 * s + j] = out_scores_[s * nc + static_cast<std::size_t>(k[j])];
+            const double v = tiles_[static_cast<std::size_t>(t)] + cfg_.outside_weight * tile_score(e, gather_, ch);
+            if (v > edge_v) edge_v = v, edge = static_cast<std::size_t>(t);
+        }
+        r.row = static_cast<int>(edge) / cols;
+        r.col = static_cast<int>(edge) % cols;
+        r.line = r.row + 1;
+        r.level = warning_level(cfg_, r.line);
+        r.x_m = tile_x_[edge];
+        r.y_m = tile_y_[edge];
+        r.score = tiles_[edge];
+        r.outside = true;
+    }
     return r;
 }
 

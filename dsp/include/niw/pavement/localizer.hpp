@@ -8,7 +8,13 @@
 // (both band-passed; E the windows' band energies), the mean over the corner's takes.
 // Each tile is scored from its four corners and the sensors, combined "with median and
 // mean in both orders" (seed 6.3); the best tile is the step's. Steps outside the area
-// land on the nearest edge tile: correlation falls off smoothly with distance (seed 6.2).
+// land on the nearest edge tile (seed 6.2): correlation falls off smoothly with distance,
+// but in the main band it is down to its floor (~0.4) 0.8 m from a corner, so a step
+// farther outside scores low everywhere and its best tile is a toss-up. Such a step (best
+// tile below `outside_below`) is taken to be outside: it goes to the edge tile (line 1,
+// the last line, the first or last column) that scores best in the main band plus a low
+// band (10-40 Hz by default), whose bending waves (4-6 m) stay correlated well beyond
+// the area's corners, so that the edge nearest the step still scores highest there.
 //
 // The four estimators of seed 6.3 (the sensors are always combined with the median):
 //   median-of-corner-means    median over sensors of the mean over the tile's corners
@@ -70,6 +76,16 @@ struct LocalizerConfig {
     // pavement it does not help (tile exact 78-85% against 85-88% without), so off.
     double whiten_hz = 0.0;
     Estimator estimator = Estimator::median_of_corner_means;
+    // Steps outside the area (see above): a best tile score below outside_below (0: never)
+    // sends the step to the edge tile best by main + outside_weight x outside-band score.
+    // Measured on the simulated pavement (library seed 1, walks 2-9: 1200 steps): inside
+    // the area the best tile never scored below 0.61 with the default estimator, steps
+    // 0.5 m or more outside never above 0.57. The outside band gets no whitening and
+    // searches the same lags, its correlation sampled at 8 x its highest frequency.
+    double outside_below = 0.58;
+    double outside_band_lo_hz = 10.0;
+    double outside_band_hi_hz = 40.0;
+    double outside_weight = 1.0;
     // Warning level per line (line 1 first; CONTRACTS.md section 3's default); lines past
     // the end have level 0.
     std::vector<int> level_by_line = {3, 3, 2, 2, 1, 1};
@@ -93,6 +109,9 @@ struct StepEstimate {
     double score = 0.0;           // the tile's combined NCC
     // 1 - runner-up / best: 0 when another tile scores as well, towards 1 when clear.
     double confidence = 0.0;
+    // The best tile scored below outside_below: the step is taken to be outside the area
+    // and the tile is the edge tile chosen with the outside band.
+    bool outside = false;
 };
 
 class Localizer {
@@ -117,6 +136,11 @@ public:
     // S[s][q] of the last correlate(); the tiles' scores of the last estimate() (row-major,
     // lines x tile_cols).
     double corner_score(int sensor, int corner) const { return scores_[static_cast<std::size_t>(sensor * corners_ + corner)]; }
+    // The same in the outside band (0 when outside_below is 0: not computed).
+    double outside_corner_score(int sensor, int corner) const
+    {
+        return out_scores_.empty() ? 0.0 : out_scores_[static_cast<std::size_t>(sensor * corners_ + corner)];
+    }
     std::span<const double> tile_scores() const { return tiles_; }
     // The peak NCC of one channel of a window against one footprint's (in correlate(),
     // exposed for tests): the window channel must have been loaded by correlate().
@@ -153,6 +177,21 @@ private:
     std::vector<double> tiles_;                  // [tile]
     std::vector<int> tile_corners_;              // [tile][4]
     std::vector<double> tile_x_, tile_y_;
+    // The outside band (allocated only when outside_below > 0).
+    struct OutsideBand {
+        std::size_t k0 = 0, k1 = 0, m = 0, lags = 0;
+        std::vector<double> weight;
+        std::unique_ptr<fft::Inverse> inv;
+        std::vector<std::complex<double>> prints_w;  // [footprint][channel][k - k0]
+        std::vector<double> prints_e;                // [footprint][channel]
+        std::vector<std::complex<double>> x_w;       // [channel][k - k0]
+        std::vector<double> x_e;
+        std::vector<double> curve;  // [lag]
+    };
+    OutsideBand ob_;
+    std::vector<double> out_scores_;  // [sensor][corner]
+    std::vector<int> edge_tiles_;
+    double outside_peak(int channel, int footprint);
 };
 
 }  // namespace niw::pavement
