@@ -155,7 +155,11 @@ TEST(PavementLocalizer, BandLimitedNccMatchesBandPassedSignalsDirectly)
 TEST(PavementLocalizer, AFootprintsOwnWindowScoresOneAtItsCorner)
 {
     const auto lib = library(3);
-    Localizer loc(lib);
+    // The synthetic corners are unrelated noise (no slab between them), so every tile
+    // scores low, as a step far outside would: the outside rule is off here.
+    LocalizerConfig c;
+    c.outside_below = 0.0;
+    Localizer loc(lib, c);
     for (int i = 0; i < static_cast<int>(lib->footprints().size()); ++i) {
         std::vector<float> w;
         for (int ch = 0; ch < 3; ++ch) {

@@ -1,10 +1,13 @@
 // The pavement simulator (dsp/include/niw/sim/pavement_slab.hpp, pavement_walk.hpp):
 // reproducible recordings, bending-wave dispersion, a reverberant but decaying slab, walks
 // that cross the boundary and pass beside the area, the nearest-tile rule; and, on its
-// data, the localizer putting steps outside the area on the nearest edge line (seed 6.2).
+// data, the localizer putting steps outside the area on the nearest edge line (seed 6.2),
+// and the accuracy targets inside and outside the area on a generated walk.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "niw/pavement/detector.hpp"
@@ -150,4 +153,103 @@ TEST(PavementSim, StepsOutsideTheAreaLandOnTheNearestEdgeLine)
             EXPECT_EQ(e.level, 3) << "beyond the boundary: the highest level";
         }
     }
+}
+
+TEST(PavementSim, AWalkMeetsTheTargetsInsideAndOutsideTheArea)
+{
+    // The accuracy targets on a generated walk (library seed 1, walk seed 2: 150
+    // steps towards, along and around the area, sensor noise 1e-3 m/s^2), scored as `niw
+    // locate --truth` does: inside the line exact >= 90%, within one line all, the tile
+    // exact >= 80%; outside (beside, behind, beyond) the nearest edge line >= 90%. Measured
+    // (walk seeds 2-9, 1200 steps): inside 94.6% / 100% / 89.8%, outside 91.2% (87-95% per
+    // walk; 82.5% before the outside band), every step beyond the boundary on line 1.
+    const auto sensors = seed_sensors(kArea);
+    const PavementSlab slab({}, sensors, kRate);
+    std::vector<niw::pavement::FootprintRecording> taps;
+    std::uint64_t stream = 1;
+    for (const Tap& t : corner_taps(kArea, {}, 1)) {
+        niw::pavement::FootprintRecording r;
+        r.file = "corner";
+        r.row = t.row, r.col = t.col;
+        r.x_m = kArea.corner(t.row, t.col).x_m, r.y_m = kArea.corner(t.row, t.col).y_m;
+        r.samples = render(slab, std::span<const Strike>(&t.strike, 1), 1.0, {}, 1, stream++);
+        taps.push_back(std::move(r));
+    }
+    const auto lib = niw::pavement::FootprintLibrary::from_recordings(kRate, 8, std::move(taps));
+    WalkParams w;
+    w.steps = 150;
+    const std::vector<StepTruth> steps = walk_steps(kArea, {}, w, 2);
+    const std::vector<Strike> strikes = step_strikes(steps, w, 2);
+    const std::vector<float> rec = render(slab, strikes, steps.back().t_s + w.tail_s, {}, 2, 0);
+
+    niw::pavement::LocalizerConfig off;
+    off.outside_below = 0.0;
+    niw::pavement::Localizer loc(lib), plain(lib, off);
+    niw::pavement::StepDetector det(8, kRate, lib->config().detector);
+    struct Found {
+        double t;
+        niw::pavement::StepEstimate e, plain;
+    };
+    std::vector<Found> found;
+    const auto drain = [&] {
+        while (const niw::pavement::StepWindow* win = det.front()) {
+            Found f;
+            f.t = static_cast<double>(win->onset) / kRate;
+            f.e = loc.localise(win->samples);
+            f.plain = plain.localise(win->samples);
+            found.push_back(f);
+            det.pop();
+        }
+    };
+    for (std::size_t at = 0; at < rec.size(); at += 512 * 8) {
+        det.process_interleaved(std::span<const float>(rec).subspan(at, std::min<std::size_t>(512 * 8, rec.size() - at)));
+        drain();
+    }
+    det.finish();
+    drain();
+
+    int inside = 0, line = 0, within = 0, tile = 0, outside = 0, edge = 0, edge_plain = 0, beyond = 0, beyond_line1 = 0;
+    std::vector<bool> used(found.size(), false);
+    for (const StepTruth& s : steps) {
+        const Found* m = nullptr;
+        for (std::size_t j = 0; j < found.size() && !m; ++j)
+            if (!used[j] && found[j].t >= s.t_s - 0.02 && found[j].t <= s.t_s + 0.10) used[j] = true, m = &found[j];
+        ASSERT_NE(m, nullptr) << "step at " << s.t_s << " s not detected";
+        const double dx = std::max({-s.x_m, 0.0, s.x_m - kArea.width_m}), dy = std::max({-s.y_m, 0.0, s.y_m - kArea.depth_m});
+        if (s.inside) {
+            ++inside;
+            line += m->e.row == s.row;
+            within += std::abs(m->e.row - s.row) <= 1;
+            tile += m->e.row == s.row && m->e.col == s.col;
+            EXPECT_FALSE(m->e.outside) << "inside step at " << s.x_m << ", " << s.y_m << " taken for outside";
+            EXPECT_EQ(m->e.row, m->plain.row);  // inside, the outside band changes nothing
+            EXPECT_EQ(m->e.col, m->plain.col);
+        } else {
+            ++outside;
+            edge += m->e.row == s.row;
+            edge_plain += m->plain.row == s.row;
+            if (std::hypot(dx, dy) >= 0.5) {
+                EXPECT_TRUE(m->e.outside) << "step at " << s.x_m << ", " << s.y_m;
+            }
+            if (m->e.outside) {
+                EXPECT_TRUE(m->e.row == 0 || m->e.row == 5 || m->e.col == 0 || m->e.col == 3);
+            }
+            if (s.y_m < 0) {
+                ++beyond;
+                beyond_line1 += m->e.line == 1;
+            }
+        }
+    }
+    EXPECT_EQ(std::count(used.begin(), used.end(), false), 0) << "false steps";
+    ASSERT_GT(inside, 60);
+    ASSERT_GT(outside, 60);
+    ASSERT_GT(beyond, 10);
+    EXPECT_GE(line, 0.9 * inside);
+    EXPECT_EQ(within, inside);
+    EXPECT_GE(tile, 0.8 * inside);
+    EXPECT_GE(edge, 0.9 * outside) << edge << " of " << outside << " outside steps on the nearest edge line";
+    EXPECT_GT(edge, edge_plain) << "the outside band must do better than the main band alone";
+    EXPECT_EQ(beyond_line1, beyond);
+    std::printf("walk seed 2: inside %d (line %d, within one %d, tile %d), outside %d (nearest edge line %d; %d without the outside band)\n",
+                inside, line, within, tile, outside, edge, edge_plain);
 }
