@@ -4,13 +4,15 @@
 # along it, random; 120 steps, 8 channels, sensor noise 1e-3 m/s^2); the same seed gives
 # the same bytes; the CSV; the issue's targets checked from the CSV against the truth:
 #   inside the area: line exact >= 90%, within one line 100%, tile exact >= 80%
-#   outside, within 0.5 m of the area: the nearest edge line >= 85% (the issue: "mapped to
-#     the nearest edge line"; measured 86-100% over walk seeds 2-7, see below), and every
-#     step beyond the boundary at the highest level (100% measured)
+#   outside the area (beside, behind, beyond): the nearest edge line >= 90% (the issue:
+#     "mapped to the nearest edge line"), within 0.5 m of the area >= 88%, and every step
+#     beyond the boundary at the highest level
 #   recall >= 98% and no false steps; nothing in digital silence or in noise
 # and one-line errors for bad libraries and recordings. Measured (library seed 1, walk
 # seeds 2-7, 120 steps each): inside line exact 92-100%, within one line 100%, tile exact
-# 84-95%; outside within 0.5 m edge line 86-100%; recall 100%, false steps 0.
+# 84-95%; outside the nearest edge line 84-95% (seed 2: 94.9%; 0.5-1 m beside the area
+# is the hard part: 58-92%), within 0.5 m 89-97%, beyond the boundary 100%; recall 100%,
+# false steps 0.
 set -uo pipefail
 . "$(dirname "$0")/lib/common.sh"
 trap '[ -n "${KEEP:-}" ] || rm -rf "$work"' EXIT
@@ -80,6 +82,7 @@ def away(t):  # distance outside the 2.5 m x 3 m area
     return (dx * dx + dy * dy) ** 0.5
 inside = [p for p in pairs if p[0]['inside'] == '1']
 near = [p for p in pairs if p[0]['inside'] == '0' and away(p[0]) <= 0.5]
+outside = [p for p in pairs if p[0]['inside'] == '0']
 beyond = [p for p in pairs if float(p[0]['y']) < 0]
 pct = lambda n, m: 100.0 * n / max(m, 1)
 v = dict(
@@ -87,10 +90,11 @@ v = dict(
     within=pct(sum(abs(int(t['row']) - int(d['row'])) <= 1 for t, d in inside), len(inside)),
     tile=pct(sum(t['row'] == d['row'] and t['col'] == d['col'] for t, d in inside), len(inside)),
     edge=pct(sum(t['row'] == d['row'] for t, d in near), len(near)),
+    out=pct(sum(t['row'] == d['row'] for t, d in outside), len(outside)),
     alarm=pct(sum(d['level'] == '3' for t, d in beyond), len(beyond)),
     recall=pct(len(pairs), len(truth)), false=len(found) - len(pairs))
 print(f"inside ({len(inside)} steps): line exact {v['line']:.1f}%, within one line {v['within']:.1f}%, tile exact {v['tile']:.1f}%")
-print(f"outside within 0.5 m ({len(near)}): nearest edge line {v['edge']:.1f}%; beyond the boundary ({len(beyond)}): level 3 {v['alarm']:.1f}%")
+print(f"outside ({len(outside)}): nearest edge line {v['out']:.1f}%; within 0.5 m ({len(near)}): {v['edge']:.1f}%; beyond the boundary ({len(beyond)}): level 3 {v['alarm']:.1f}%")
 print(f"recall {v['recall']:.1f}% ({len(pairs)} of {len(truth)}), false steps {v['false']}")
 for k, x in v.items(): print(f"{k}={x}")
 PY
@@ -100,7 +104,8 @@ ge() { $py -c "import sys; sys.exit(0 if float('$1') >= float('$2') else 1)"; }
 check "inside: line exact >= 90%" ge "$(val line)" 90
 check "inside: within one line for all" ge "$(val within)" 100
 check "inside: tile exact >= 80%" ge "$(val tile)" 80
-check "outside within 0.5 m: nearest edge line >= 85%" ge "$(val edge)" 85
+check "outside: nearest edge line >= 90%" ge "$(val out)" 90
+check "outside within 0.5 m: nearest edge line >= 88%" ge "$(val edge)" 88
 check "beyond the boundary: all at level 3" ge "$(val alarm)" 100
 check "recall >= 98%" ge "$(val recall)" 98
 check "no false steps" test "$(val false)" = 0
