@@ -170,7 +170,10 @@ Localizer::Localizer(std::shared_ptr<const FootprintLibrary> lib, const Localize
         const double ohi = std::min(c.outside_band_hi_hz, rate / 2);
         ob_.k0 = static_cast<std::size_t>(std::floor(c.outside_band_lo_hz * static_cast<double>(p_) / rate));
         ob_.k1 = std::min(p_ / 2, static_cast<std::size_t>(std::ceil(ohi * static_cast<double>(p_) / rate)));
-        ob_.m = std::min(p_, fft::good_size(16 * (ob_.k1 + 1)));
+        // A power of two (FFTW's fastest) at least 8 x the band's highest bin.
+        ob_.m = 1;
+        while (ob_.m < 8 * (ob_.k1 + 1)) ob_.m *= 2;
+        ob_.m = std::min(p_, ob_.m);
         ob_.lags = lag * ob_.m / p_;
         const std::size_t onb = ob_.k1 - ob_.k0 + 1;
         const double otaper = c.taper * (ohi - c.outside_band_lo_hz);
@@ -288,7 +291,16 @@ std::size_t Localizer::correlate(std::span<const float> window)
             scores_[s * static_cast<std::size_t>(corners_) + static_cast<std::size_t>(q)] = sum / static_cast<double>(takes.size());
         }
     }
-    if (ob_.inv) {
+    out_fresh_ = false;  // the outside band's scores: on demand, in estimate()
+    return bad;
+}
+
+void Localizer::outside_scores()
+{
+    if (out_fresh_ || !ob_.inv) return;
+    out_fresh_ = true;
+    const std::size_t ch = static_cast<std::size_t>(sensors_);
+    {
         for (int i = 0; i < prints_; ++i)
             for (std::size_t s = 0; s < ch; ++s) peaks_[static_cast<std::size_t>(i) * ch + s] = outside_peak(static_cast<int>(s), i);
         for (int q = 0; q < corners_; ++q) {
@@ -300,7 +312,6 @@ std::size_t Localizer::correlate(std::span<const float> window)
             }
         }
     }
-    return bad;
 }
 
 void Localizer::ncc_curve(int channel, int footprint, double* out)
@@ -429,6 +440,7 @@ StepEstimate Localizer::estimate(Estimator e)
     r.confidence = r.score > 0.0 ? std::clamp(1.0 - second / r.score, 0.0, 1.0) : 0.0;
     if (ob_.inv && r.score < cfg_.outside_below && !edge_tiles_.empty()) {
         // Outside: the edge tile best by main + weight x outside-band score.
+        outside_scores();
         std::size_t edge = static_cast<std::size_t>(edge_tiles_[0]);
         double edge_v = -1e300;
         for (int t : edge_tiles_) {

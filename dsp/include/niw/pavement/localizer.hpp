@@ -81,7 +81,8 @@ struct LocalizerConfig {
     // Measured on the simulated pavement (library seed 1, walks 2-9: 1200 steps): inside
     // the area the best tile never scored below 0.61 with the default estimator, steps
     // 0.5 m or more outside never above 0.57. The outside band gets no whitening and
-    // searches the same lags, its correlation sampled at 8 x its highest frequency.
+    // searches the same lags, its correlation sampled at 8 x its highest frequency; it is
+    // computed only for a step whose best tile scores below outside_below.
     double outside_below = 0.58;
     double outside_band_lo_hz = 10.0;
     double outside_band_hi_hz = 40.0;
@@ -136,9 +137,11 @@ public:
     // S[s][q] of the last correlate(); the tiles' scores of the last estimate() (row-major,
     // lines x tile_cols).
     double corner_score(int sensor, int corner) const { return scores_[static_cast<std::size_t>(sensor * corners_ + corner)]; }
-    // The same in the outside band (0 when outside_below is 0: not computed).
-    double outside_corner_score(int sensor, int corner) const
+    // The same in the outside band (computed on demand: only for a step whose best tile
+    // scores below outside_below; 0 when outside_below is 0).
+    double outside_corner_score(int sensor, int corner)
     {
+        outside_scores();
         return out_scores_.empty() ? 0.0 : out_scores_[static_cast<std::size_t>(sensor * corners_ + corner)];
     }
     std::span<const double> tile_scores() const { return tiles_; }
@@ -192,6 +195,8 @@ private:
     std::vector<double> out_scores_;  // [sensor][corner]
     std::vector<int> edge_tiles_;
     double outside_peak(int channel, int footprint);
+    void outside_scores();    // out_scores_ for the last correlate(), once
+    bool out_fresh_ = false;
 };
 
 }  // namespace niw::pavement
