@@ -39,7 +39,7 @@ CLI_LIBS  := $(shell pkg-config --libs simavr 2>/dev/null) -lelf $(CORE_LIBS)
 CLI_CFLAGS := $(shell pkg-config --cflags simavr 2>/dev/null)
 
 .PHONY: all core cli externals firmware test check demo bench install deken clean deps \
-        unit-tests fuzzers
+        unit-tests unit-fast fuzzers
 .DEFAULT_GOAL := all
 
 all: core cli externals firmware unit-tests
@@ -63,6 +63,12 @@ $(BUILD)/obj/tests/%.o: tests/%.cpp
 $(BUILD)/asan/%.o: %.cpp
 	@mkdir -p $(@D)
 	$(CXX) $(CXXSTD) -O1 -g1 $(ARCH) $(WARN) -fPIC -fno-fast-math $(INCLUDES) -MMD -MP $(SAN) -DNIW_SANITIZED=1 -c $< -o $@
+
+# ... and the tests themselves at -O0 there: they take most of the sanitizer build's time
+# and little of its run's (the instrumented core at -O1 does the work).
+$(BUILD)/asan/tests/%.o: tests/%.cpp
+	@mkdir -p $(@D)
+	$(CXX) $(CXXSTD) -O0 -g1 $(ARCH) $(WARN) -fPIC -fno-fast-math $(INCLUDES) -MMD -MP $(SAN) -DNIW_SANITIZED=1 -c $< -o $@
 
 $(CORE_LIB): $(CORE_OBJ)
 	@mkdir -p $(@D)
@@ -93,7 +99,11 @@ ALLOC_SO := $(BUILD)/tests/libniw_alloccount.so
 # .pd_linux (checks look for a help patch beside every one).
 ALLOC_PD := $(BUILD)/tests/pd/alloccount.so
 
-unit-tests: $(BUILD)/tests/unit_tests $(BUILD)/tests/unit_tests_asan $(ALLOC_SO) $(ALLOC_PD)
+# The unit tests run once, under ASan + UBSan (the core at -O1; the -O2 core that users get
+# is what every Pd and end-to-end test runs). `make unit-fast` builds them against the -O2
+# core as well (build/tests/unit_tests), for a quicker run while working.
+unit-tests: $(BUILD)/tests/unit_tests_asan $(ALLOC_SO) $(ALLOC_PD)
+unit-fast: $(BUILD)/tests/unit_tests
 
 $(ALLOC_SO): tests/support/alloc_count.cpp tests/support/alloc_count.hpp
 	@mkdir -p $(@D)

@@ -11,7 +11,7 @@ set -uo pipefail
 . "$(dirname "$0")/lib/common.sh"
 trap 'rm -rf "$work"' EXIT
 
-NIW_CORRUPT_STREAM_DIR=$work "$top/build/tests/unit_tests" \
+NIW_CORRUPT_STREAM_DIR=$work "$top/build/tests/unit_tests_asan" \
   --gtest_filter=FsrDecoder.SpacedCorruptionGivesExactlyThePredictedFramesAndCounters >"$work/gtest.log" 2>&1
 check "the generator (unit test) passes" test $? -eq 0
 check "a stream was written" test -s "$work/stream.bin"
