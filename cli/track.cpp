@@ -62,6 +62,13 @@ noise 0.3048 cm and 0.003048 rad, gamma 0.9, alpha 0.55, delta 0.55.
                       readings of which foot came first kept alive, on top of the earlier
                       switches below; 5000 particles unless --particles; options after it
                       change its settings
+  --without NAME[,NAME...]
+                      with --improved: that improvement off, to measure what it brings:
+                      gait-model (the walking cycle; its dependants rolling-sole,
+                      landing-proposal and label-groups go with it, and the swing is the
+                      --gait one), rolling-sole (point feet), tile-likelihood (S^50 in its
+                      place), landing-proposal, label-groups, limits, mean (the MAP
+                      particle), restart, resampling (multinomial every frame)
   --gait              gait-aware swing: a foot in the air moves towards its landing, one
                       step (0.65 m) ahead of the foot on the floor along the heading
   --swing-time S      time constant of that approach (default 0.12 s)
@@ -101,6 +108,7 @@ is skipped (its row repeats the last estimate) and counted on stderr.
 
 struct Options {
     track::SirConfig sir;
+    std::vector<std::string> without;  // --without: improvements to switch off
     track::InitialPose init;
     std::string in, out, truth;
     std::string plot;  // --plot: Figure 3.7 into this PNG
@@ -125,6 +133,37 @@ bool any_improvement(const track::SirConfig& c)
     return c.gait_swing || c.log_weights || c.systematic_resampling || c.kinematic_limits || c.likelihood_power != 1.0 ||
            c.reading_floor_n != 0.0 || c.mean_estimate || c.restart_after_s != 0.0 || c.footprint || c.contact_stay != 0.0 ||
            c.exit_step || c.gait_model || c.rolling_sole || c.tile_likelihood || c.landing_proposal != 0.0 || c.label_groups;
+}
+
+// --without NAME: one improvement of the improved filter off.
+void switch_off(track::SirConfig& c, const std::string& name)
+{
+    if (!c.gait_model)
+        throw UsageError{"--without " + name + ": switches improvements of --improved off; give --improved first"};
+    if (name == "gait-model") {
+        c.gait_model = c.rolling_sole = c.label_groups = false;
+        c.landing_proposal = 0.0;
+    } else if (name == "rolling-sole") {
+        c.rolling_sole = false;
+    } else if (name == "tile-likelihood") {
+        c.tile_likelihood = false;
+    } else if (name == "landing-proposal") {
+        c.landing_proposal = 0.0;
+    } else if (name == "label-groups") {
+        c.label_groups = false;
+    } else if (name == "limits") {
+        c.kinematic_limits = false;
+    } else if (name == "mean") {
+        c.mean_estimate = false;
+    } else if (name == "restart") {
+        c.restart_after_s = 0.0;
+    } else if (name == "resampling") {
+        c.systematic_resampling = false;
+    } else {
+        throw UsageError{"--without: '" + name +
+                         "' is not one of gait-model, rolling-sole, tile-likelihood, landing-proposal, label-groups, "
+                         "limits, mean, restart, resampling"};
+    }
 }
 
 Options parse(int argc, char** argv)
@@ -184,6 +223,13 @@ Options parse(int argc, char** argv)
             o.sir.mean_estimate = true;
         } else if (a == "--improved") {
             set_improvements(o.sir, true, o.particles_given);
+        } else if (take_option(argc, argv, i, "--without", v)) {
+            std::size_t from = 0;
+            while (from <= v.size()) {
+                const std::size_t comma = std::min(v.find(',', from), v.size());
+                o.without.push_back(v.substr(from, comma - from));
+                from = comma + 1;
+            }
         } else if (a == "--gait") {
             o.sir.gait_swing = true;
         } else if (a == "--log-weights") {
@@ -206,6 +252,7 @@ Options parse(int argc, char** argv)
             take_input("track", a, o.in, have_in);
         }
     }
+    for (const std::string& name : o.without) switch_off(o.sir, name);
     if (!have_in) throw UsageError{"no input: give a frames CSV, or - for stdin"};
     if (o.compare && o.truth.empty()) throw UsageError{"--compare: needs --truth"};
     if (!o.plot.empty() && o.truth.empty()) throw UsageError{"--plot: needs --truth"};
@@ -512,8 +559,11 @@ int track(int argc, char** argv)
     const double t_first = times.empty() ? 0.0 : times.front(), t_last = times.empty() ? 0.0 : times.back();
     const double rate = times.size() > 1 && t_last > t_first ? (times.size() - 1) / (t_last - t_first) : 20.0;
     const bool improved = any_improvement(o.sir);
-    std::fprintf(stderr, "niw track: frames %zu, skipped %ld, particles %d, seed %llu%s\n", est.size(), skipped,
-                 o.sir.particles, static_cast<unsigned long long>(o.sir.seed), improved ? ", improved" : "");
+    std::string without;
+    for (const std::string& name : o.without) without += (without.empty() ? " without " : ", ") + name;
+    std::fprintf(stderr, "niw track: frames %zu, skipped %ld, particles %d, seed %llu%s%s\n", est.size(), skipped,
+                 o.sir.particles, static_cast<unsigned long long>(o.sir.seed), improved ? ", improved" : "",
+                 without.c_str());
     if (!o.truth.empty()) {
         if (!o.compare) {
             const Scores s = score(est, truth, rate);
