@@ -89,6 +89,13 @@ check "--plot writes a PNG" sh -c "head -c 8 '$work/fig.png' | od -An -tx1 | gre
 check "--filter: one row per frame, other feet than unfiltered" \
   sh -c "test \$(wc -l <'$work/feet_f.csv') -eq \$(wc -l <'$work/frames.csv') && ! cmp -s '$work/feet.csv' '$work/feet_f.csv'"
 
+# --without: one improvement off, named in the summary, other feet
+"$niw" track "$work/frames.csv" --improved --particles 500 -o "$work/imp.csv" 2>/dev/null
+"$niw" track "$work/frames.csv" --improved --particles 500 --without landing-proposal,label-groups \
+  -o "$work/imp_wo.csv" 2>"$work/wo.txt"
+check "--without: said on stderr" grep -q "improved without landing-proposal, label-groups" "$work/wo.txt"
+check "--without: other feet than the whole improved filter" sh -c "! cmp -s '$work/imp.csv' '$work/imp_wo.csv'"
+
 # --- bad input: one line, exit 2 ------------------------------------------------------
 bad() {  # bad NAME FILE [ARGS...]
   local name=$1 file=$2; shift 2
@@ -107,6 +114,8 @@ bad "bad particles" "$work/frames.csv" --particles 0
 bad "unknown option" "$work/frames.csv" --frobnicate
 bad "--compare without --truth" "$work/frames.csv" --compare
 bad "--plot without --truth" "$work/frames.csv" --plot "$work/x.png"
+bad "--without an unknown improvement" "$work/frames.csv" --improved --without bogus
+bad "--without before --improved" "$work/frames.csv" --without mean
 { head -1 "$work/frames.csv"; sed -n 30p "$work/frames.csv"; sed -n 20p "$work/frames.csv"; sed -n 31p "$work/frames.csv"; } >"$work/back.csv"
 "$niw" track "$work/back.csv" -o "$work/back_out.csv" 2>"$work/err.txt"
 check "time going backwards: exit 0, frame skipped" sh -c "test \$? -eq 0 && grep -q 'skipped 1' '$work/err.txt'"
