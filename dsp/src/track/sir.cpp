@@ -145,6 +145,7 @@ SirTracker::SirTracker(const floor::Geometry& g, const SirConfig& c, const Initi
     beta_.assign(static_cast<std::size_t>(n), 0);
     beta_scratch_.assign(static_cast<std::size_t>(n), 0);
     w_.setZero(n);
+    expw_.setZero(n);
     cumulative_.setZero(n);
     z_.setZero(m);
     zero_term_.setZero(m);
@@ -235,9 +236,16 @@ double SirTracker::log_prior(int p) const
     const double za = (angle - config_.angle_mean_rad) / config_.angle_sigma_rad;
     double q = zs * zs + za * za;
     if (config_.kinematic_limits) {
-        // (with the gait model the heading the walker took at the last step)
-        const double h = config_.gait_model ? aux_(kAuxHeading, p) : walker_heading(x_, p);
-        const double lateral = -std::sin(h) * dx + std::cos(h) * dy;  // left's offset to the left of right
+        // (with the gait model the heading the walker took at the last step, its cosine and
+        // sine kept with it)
+        double ch, sh;
+        if (config_.gait_model) {
+            ch = aux_(kAuxHeading + 1, p), sh = aux_(kAuxHeading + 2, p);
+        } else {
+            const double h = walker_heading(x_, p);
+            ch = std::cos(h), sh = std::sin(h);
+        }
+        const double lateral = -sh * dx + ch * dy;  // left's offset to the left of right
         double out = std::max(0.0, width - config_.max_reach_m);
         out = std::hypot(out, std::max(0.0, config_.min_width_m - lateral));
         out = std::hypot(out, std::max(0.0, lateral - config_.max_width_m));
@@ -578,6 +586,11 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
             w_(p) = (keep ? w_(p) : 1.0) * prior(p) * (config_.likelihood_power == 1.0 ? s : std::pow(s, config_.likelihood_power));  // 3.2
         if (w_(p) > best_w) best_w = w_(p), best = p, best_s = s;
     }
+    // With log weights, each particle's weight relative to the largest, once (the estimate,
+    // the effective sample size and the resampling use it).
+    const bool usable = std::isfinite(best_w) && (config_.log_weights || best_w > 0.0);
+    if (config_.log_weights)
+        for (int p = 0; p < config_.particles; ++p) expw_(p) = usable ? std::exp(w_(p) - best_w) : 1.0;
     for (int foot = 0; foot < 2; ++foot) {
         FootEstimate& e = estimate_.feet[static_cast<std::size_t>(foot)];
         const int o = foot * kFootRows;
@@ -588,12 +601,12 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
     }
     if (config_.tile_likelihood) best_s = similarity(best, body_n);
     if (config_.gait_model && config_.mean_estimate && std::isfinite(best_w)) {
-        estimate_gait(best_w);
+        estimate_gait();
     } else if (config_.mean_estimate && std::isfinite(best_w) && (config_.log_weights || best_w > 0.0)) {
         // The weighted mean of the cloud per foot (headings: circular), contact by weight.
         double sw = 0.0, acc[2][5] = {};
         for (int p = 0; p < config_.particles; ++p) {
-            const double v = config_.log_weights ? std::exp(w_(p) - best_w) : w_(p) / best_w;
+            const double v = config_.log_weights ? expw_(p) : w_(p) / best_w;
             sw += v;
             for (int foot = 0; foot < 2; ++foot) {
                 const int o = foot * kFootRows;
@@ -623,10 +636,9 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
     // sample size is low, or the seed's way every frame).
     const int n = config_.particles;
     double sum = 0.0, squares = 0.0;
-    const bool usable = std::isfinite(best_w) && (config_.log_weights || best_w > 0.0);
     for (int p = 0; p < n; ++p) {
         double v = 1.0;
-        if (usable) v = config_.log_weights ? std::exp(w_(p) - best_w) : w_(p) / best_w;
+        if (usable) v = config_.log_weights ? expw_(p) : w_(p) / best_w;
         if (config_.log_weights) w_(p) = usable ? w_(p) - best_w : 0.0;
         else w_(p) = v;
         sum += v;
@@ -634,7 +646,7 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
         cumulative_(p) = sum;
     }
     if (!keep) {
-        for (int p = 0; p < n; ++p) w_(p) = config_.log_weights ? std::exp(w_(p)) : w_(p);
+        for (int p = 0; p < n; ++p) w_(p) = config_.log_weights ? expw_(p) : w_(p);
         resample();
     } else if (sum * sum < config_.ess_fraction * n * squares) {
         if (config_.gait_model && config_.label_groups) resample_grouped();

@@ -136,19 +136,6 @@ void SirTracker::FastRng::seed(std::uint64_t v)
     have_spare = false;
 }
 
-std::uint64_t SirTracker::FastRng::next()
-{
-    const auto rotl = [](std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); };
-    const std::uint64_t out = rotl(s[1] * 5, 7) * 9, t = s[1] << 17;
-    s[2] ^= s[0];
-    s[3] ^= s[1];
-    s[1] ^= s[2];
-    s[0] ^= s[3];
-    s[2] ^= t;
-    s[3] = rotl(s[3], 45);
-    return out;
-}
-
 double SirTracker::FastRng::normal()
 {
     if (have_spare) {
@@ -165,6 +152,13 @@ double SirTracker::FastRng::normal()
     spare = v * f;
     have_spare = true;
     return u * f;
+}
+
+void SirTracker::set_walker_heading(int p, double psi)
+{
+    aux_(kAuxHeading, p) = psi;
+    aux_(kAuxHeading + 1, p) = std::cos(psi);
+    aux_(kAuxHeading + 2, p) = std::sin(psi);
 }
 
 void SirTracker::set_heading(int p, int foot, double theta)
@@ -393,7 +387,7 @@ void SirTracker::draw_landing(int p, int foot)
     const int ob = (1 - foot) * kFootRows, a = foot * kAuxFoot;
     const double side = foot == 0 ? 1.0 : -1.0;
     const double psi = aux_(kAuxHeading, p);
-    const double c = std::cos(psi), s = std::sin(psi);
+    const double c = aux_(kAuxHeading + 1, p), s = aux_(kAuxHeading + 2, p);
     const bool turn = unif() < config_.turn_share;
     double along, across, th;
     if (!turn) {
@@ -415,8 +409,7 @@ double SirTracker::landing_density(int p, int foot, double x, double y) const
 {
     const int ob = (1 - foot) * kFootRows;
     const double side = foot == 0 ? 1.0 : -1.0;
-    const double psi = aux_(kAuxHeading, p);  // as the foot lifted
-    const double c = std::cos(psi), s = std::sin(psi);
+    const double c = aux_(kAuxHeading + 1, p), s = aux_(kAuxHeading + 2, p);  // as the foot lifted
     const double dx = x - x_(ob + 0, p), dy = y - x_(ob + 1, p);
     const double along = c * dx + s * dy, across = -s * dx + c * dy;
     const double straight =
@@ -480,7 +473,7 @@ void SirTracker::resample_grouped()
     int count[2] = {0, 0};
     for (int p = 0; p < n; ++p) {
         const int g = aux_(kAuxGroup, p) > 0.5 ? 1 : 0;
-        mass[g] += std::exp(w_(p));
+        mass[g] += expw_(p);  // exp(w_(p)): w_ is normalised to its largest
         ++count[g];
     }
     const double total = mass[0] + mass[1];
@@ -495,7 +488,7 @@ void SirTracker::resample_grouped()
         for (int p = 0; p < n && made < quota[g]; ++p) {
             if ((aux_(kAuxGroup, p) > 0.5 ? 1 : 0) != g) continue;
             last = p;
-            acc += std::exp(w_(p));
+            acc += expw_(p);
             while (made < quota[g] && target < acc) {
                 scratch_.col(out) = x_.col(p);
                 beta_scratch_[static_cast<std::size_t>(out)] = beta_[static_cast<std::size_t>(p)];
@@ -556,7 +549,7 @@ void SirTracker::propagate_gait(double dt)
                     aux_(a + kSwingDur, p) = std::max(0.3 * config_.swing_duration_s,
                                                       config_.swing_duration_s + config_.swing_duration_sigma_s * gauss());
                     aux_(a + kTau, p) = left;
-                    aux_(kAuxHeading, p) = walker_heading_at_lift(p, foot);
+                    set_walker_heading(p, walker_heading_at_lift(p, foot));
                     draw_landing(p, foot);
                 } else {
                     // A stance foot does not move: the roughening shrinks as its frames
@@ -646,9 +639,9 @@ void SirTracker::propagate_gait(double dt)
                     const double vx = lx - x_(ob + 0, p), vy = ly - x_(ob + 1, p), d2 = vx * vx + vy * vy;
                     const double sw = config_.step_width_m;
                     if (d2 > 0.09 && d2 > 4.0 * sw * sw) {
-                        aux_(kAuxHeading, p) = wrap(std::atan2(vy, vx) - std::atan2(side * sw, std::sqrt(d2 - sw * sw)));
+                        set_walker_heading(p, wrap(std::atan2(vy, vx) - std::atan2(side * sw, std::sqrt(d2 - sw * sw))));
                     } else {
-                        aux_(kAuxHeading, p) = wrap(th - side * config_.toe_out_rad);  // turning: as the new foot points
+                        set_walker_heading(p, wrap(th - side * config_.toe_out_rad));  // turning: as the new foot points
                     }
                 }
                 aux_(a + kTau, p) = std::min(dt, tau - dur);
@@ -740,7 +733,7 @@ void SirTracker::initialise_gait(std::span<const float> frame)
         beta_[static_cast<std::size_t>(p)] = 3;
         double copx, copy;
         draw_cop(copx, copy);
-        aux_(kAuxHeading, p) = psi;
+        set_walker_heading(p, psi);
         aux_(kAuxGroup, p) = first;
         const double th1 = psi + side * config_.toe_out_rad;
         // A foot landed up to 0.6 of a stance ago (its heel may have landed off the floor),
@@ -787,7 +780,7 @@ void SirTracker::initialise_gait(std::span<const float> frame)
     }
 }
 
-void SirTracker::estimate_gait(double best_w)
+void SirTracker::estimate_gait()
 {
     // The particles whose labels agree with the best one's (its left foot nearer their left
     // than their right), and those that see the feet the other way round: the estimate is
@@ -806,18 +799,18 @@ void SirTracker::estimate_gait(double best_w)
         // The group reported last time keeps the estimate until the other weighs 4 times
         // as much (the labels do not flicker while the two readings are close).
         double mass[2] = {0.0, 0.0};
-        for (int p = 0; p < config_.particles; ++p) mass[aux_(kAuxGroup, p) > 0.5 ? 1 : 0] += std::exp(w_(p) - best_w);
+        for (int p = 0; p < config_.particles; ++p) mass[aux_(kAuxGroup, p) > 0.5 ? 1 : 0] += expw_(p);
         group = shown_group_ >= 0 ? shown_group_ : (mass[1] > mass[0] ? 1 : 0);
         if (mass[1 - group] > 4.0 * mass[group] || mass[group] == 0.0) group = 1 - group;
         shown_group_ = group;
     } else {
-        for (int p = 0; p < config_.particles; ++p) (agrees(p) ? same : other) += std::exp(w_(p) - best_w);
+        for (int p = 0; p < config_.particles; ++p) (agrees(p) ? same : other) += expw_(p);
         want = same >= other;
     }
     double sw = 0.0, acc[2][5] = {};
     for (int p = 0; p < config_.particles; ++p) {
         if (config_.label_groups ? (aux_(kAuxGroup, p) > 0.5 ? 1 : 0) != group : agrees(p) != want) continue;
-        const double v = std::exp(w_(p) - best_w);
+        const double v = expw_(p);
         sw += v;
         for (int foot = 0; foot < 2; ++foot) {
             const int o = foot * kFootRows;

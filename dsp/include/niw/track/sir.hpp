@@ -333,7 +333,7 @@ private:
     void prepare_tiles(std::span<const float> frame);
     int sole_points(int particle, int foot, double* px, double* py, double* pw) const;
     double tile_log_likelihood(int particle);
-    void estimate_gait(double best_w);
+    void estimate_gait();  // (from expw_)
     bool on_floor(int particle, int foot) const;
 
     // The gait model draws from its own generator (xoshiro256**, normals by Marsaglia's
@@ -344,7 +344,18 @@ private:
         double spare = 0.0;
         bool have_spare = false;
         void seed(std::uint64_t v);
-        std::uint64_t next();
+        std::uint64_t next()
+        {
+            const auto rotl = [](std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); };
+            const std::uint64_t out = rotl(s[1] * 5, 7) * 9, t = s[1] << 17;
+            s[2] ^= s[0];
+            s[3] ^= s[1];
+            s[1] ^= s[2];
+            s[0] ^= s[3];
+            s[2] ^= t;
+            s[3] = rotl(s[3], 45);
+            return out;
+        }
         double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
         double normal();
     };
@@ -362,6 +373,7 @@ private:
     Eigen::Matrix<double, 18, Eigen::Dynamic> x_, scratch_;
     std::vector<std::uint8_t> beta_, beta_scratch_;  // bit 0 left, bit 1 right in contact
     Eigen::VectorXd w_, cumulative_;  // w_: weights, or their logarithms with log_weights
+    Eigen::VectorXd expw_;  // with log_weights: exp(w_ - the largest), once per frame
     Eigen::VectorXd z_;          // the frame, negatives as 0
     Eigen::VectorXd zero_term_;  // per sensor: S's term when H predicts 0 there
     double zero_sum_ = 0.0;
@@ -377,8 +389,10 @@ private:
     // duration, the load solved for it, the landing's kind (0 step, 1 turn), the stance's
     // duration, how long the filter has seen the stance, and the cosine and sine of the
     // foot's heading (x_ row o + 2, kept with it by set_heading); per particle the walker's
-    // heading at the last step, and its label group.
-    static constexpr int kAuxFoot = 14, kAuxHeading = 2 * kAuxFoot, kAuxGroup = kAuxHeading + 1, kAuxRows = kAuxGroup + 1;
+    // heading at the last step and its cosine and sine (set_walker_heading), and its label
+    // group.
+    static constexpr int kAuxFoot = 14, kAuxHeading = 2 * kAuxFoot, kAuxGroup = kAuxHeading + 3, kAuxRows = kAuxGroup + 1;
+    void set_walker_heading(int particle, double psi);
     Eigen::MatrixXd aux_, aux_scratch_;
     // Per tile, with tile_likelihood: net force, moments about its centre, and the inverse
     // variances of force and moments; the last frame's forces; the tiles that gained load.
