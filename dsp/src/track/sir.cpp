@@ -161,6 +161,7 @@ SirTracker::SirTracker(const floor::Geometry& g, const SirConfig& c, const Initi
         gain_x_.setZero(g.tiles());
         gain_y_.setZero(g.tiles());
         gain_tiles_.assign(static_cast<std::size_t>(g.tiles()), 0);
+        prepare_sole();
     }
 }
 

@@ -178,19 +178,16 @@ int SirTracker::sole_points(int p, int foot, double* px, double* py, double* pw)
         return 1;
     }
     const double c = aux_(foot * kAuxFoot + kCos, p), sn = aux_(foot * kAuxFoot + kSin, p);
-    const double side = foot == 0 ? 1.0 : -1.0;  // the lateral edge: left of a left foot
     const double tau = aux_(foot * kAuxFoot + kTau, p), stance = aux_(foot * kAuxFoot + kStanceDur, p);
     // (without the gait model the stance's duration is not drawn: the typical one)
     const double s = stance >= kStanding ? 2.0 : tau / (stance > 0.0 ? stance : config_.stance_time_s);
     double w[6];
     roll_table().at(s, w);
-    const double L = config_.sole_length_m, W = config_.sole_width_m;
     int n = 0;
     for (int r = 0; r < 4; ++r) {
         if (!(w[r] > 1e-4)) continue;
         for (int k = 0; k < 4; ++k) {
-            const double a = (kRegions[r].along + (k & 1 ? 1.0 : -1.0) * kRegions[r].sd_along) * L;
-            const double l = side * (kRegions[r].lateral + (k & 2 ? 1.0 : -1.0) * kRegions[r].sd_across) * W;
+            const double a = sole_along_[foot][4 * r + k], l = sole_left_[foot][4 * r + k];
             px[n] = cx + a * c - l * sn;
             py[n] = cy + a * sn + l * c;
             pw[n] = 0.25 * w[r];
@@ -205,7 +202,23 @@ bool SirTracker::on_floor(int p, int foot) const
     const int o = foot * kFootRows;
     const double cx = x_(o + 0, p), cy = x_(o + 1, p), h = 0.5 * config_.sole_length_m;
     const double c = aux_(foot * kAuxFoot + kCos, p) * h, s = aux_(foot * kAuxFoot + kSin, p) * h;
-    return g_.tile_at({cx, cy}) >= 0 || g_.tile_at({cx + c, cy + s}) >= 0 || g_.tile_at({cx - c, cy - s}) >= 0;
+    // (floor::Geometry::tile_at(q) >= 0, inline)
+    const double wx = g_.width_m(), wy = g_.depth_m();
+    const auto in = [&](double x, double y) { return x >= 0.0 && y >= 0.0 && x <= wx && y <= wy; };
+    return in(cx, cy) || in(cx + c, cy + s) || in(cx - c, cy - s);
+}
+
+void SirTracker::prepare_sole()
+{
+    const double L = config_.sole_length_m, W = config_.sole_width_m;
+    for (int foot = 0; foot < 2; ++foot) {
+        const double side = foot == 0 ? 1.0 : -1.0;  // the lateral edge: left of a left foot
+        for (int r = 0; r < 4; ++r)
+            for (int k = 0; k < 4; ++k) {
+                sole_along_[foot][4 * r + k] = (kRegions[r].along + (k & 1 ? 1.0 : -1.0) * kRegions[r].sd_along) * L;
+                sole_left_[foot][4 * r + k] = side * (kRegions[r].lateral + (k & 2 ? 1.0 : -1.0) * kRegions[r].sd_across) * W;
+            }
+    }
 }
 
 void SirTracker::prepare_tiles(std::span<const float> frame)

@@ -335,6 +335,7 @@ private:
     double tile_log_likelihood(int particle);
     void estimate_gait();  // (from expw_)
     bool on_floor(int particle, int foot) const;
+    void prepare_sole();
 
     // The gait model draws from its own generator (xoshiro256**, normals by Marsaglia's
     // polar method in pairs): several times quicker than std::normal_distribution on
@@ -409,6 +410,9 @@ private:
     int shown_group_ = -1;        // the label group the estimate came from (label_groups)
     bool proposals_on_ = true;    // this step of the gait model may use the frame's landings
     double load_ref_n_ = 0.0;   // the most one foot may carry
+    // The rolling sole's 16 points (4 regions x 2 x 2) from the foot's midpoint, along it and
+    // to its left, per foot (the right one mirrored): from the config, once.
+    double sole_along_[2][16] = {}, sole_left_[2][16] = {};
 };
 
 }  // namespace niw::track
