@@ -117,6 +117,29 @@ double gait_force(double s)
     return a * (std::sin(kPi * s) + a3 * std::sin(3.0 * kPi * s));
 }
 
+// gait_force tabulated over [0, 1] (linear interpolation: within 1e-5 body weights).
+struct GaitForceTable {
+    static constexpr int kSteps = 1024;
+    std::array<double, kSteps + 2> v{};
+    GaitForceTable()
+    {
+        for (int i = 0; i <= kSteps; ++i) v[static_cast<std::size_t>(i)] = gait_force(static_cast<double>(i) / kSteps);
+        v[kSteps + 1] = v[kSteps];
+    }
+    double at(double s) const  // s in [0, 1]
+    {
+        const double x = s * kSteps;
+        const int i = static_cast<int>(x);
+        const double f = x - i;
+        return v[static_cast<std::size_t>(i)] + f * (v[static_cast<std::size_t>(i) + 1] - v[static_cast<std::size_t>(i)]);
+    }
+};
+const GaitForceTable& gait_force_table()
+{
+    static const GaitForceTable t;
+    return t;
+}
+
 double gauss2(double dx, double dy, double sx, double sy)
 {
     const double a = dx / sx, b = dy / sy;
@@ -125,33 +148,65 @@ double gauss2(double dx, double dy, double sx, double sy)
 
 }  // namespace
 
+namespace {
+
+// The ziggurat of the standard normal's density f(x) = exp(-x^2 / 2) in 256 layers of equal
+// area v: x_1 = r, x_{i+1} = f^-1(f(x_i) + v / x_i), x_256 = 0; x_0 = v / f(r) (the base
+// strip with the tail).
+struct Ziggurat {
+    static constexpr int kLayers = 256;
+    double x[kLayers + 1], f[kLayers + 1];
+    Ziggurat()
+    {
+        constexpr double r = 3.6541528853610088, v = 0.00492867323399;
+        const auto pdf = [](double t) { return std::exp(-0.5 * t * t); };
+        x[0] = v / pdf(r);
+        x[1] = r;
+        for (int i = 2; i < kLayers; ++i) x[i] = std::sqrt(-2.0 * std::log(v / x[i - 1] + pdf(x[i - 1])));
+        x[kLayers] = 0.0;
+        for (int i = 0; i <= kLayers; ++i) f[i] = pdf(x[i]);
+    }
+};
+const Ziggurat& ziggurat()
+{
+    static const Ziggurat z;
+    return z;
+}
+
+}  // namespace
+
 void SirTracker::FastRng::seed(std::uint64_t v)
 {
+    zx = ziggurat().x;
+    zf = ziggurat().f;
     for (auto& w : s) {  // splitmix64
         std::uint64_t z = (v += 0x9e3779b97f4a7c15ull);
         z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
         z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
         w = z ^ (z >> 31);
     }
-    have_spare = false;
 }
 
-double SirTracker::FastRng::normal()
+double SirTracker::FastRng::normal_edge(int i, double x)
 {
-    if (have_spare) {
-        have_spare = false;
-        return spare;
+    // (Marsaglia and Tsang's ziggurat, 2000, as rand_distr has it: layer 0 is the base strip,
+    // x_0 = v / f(r) wide, with the tail beyond r = x_1 drawn by Marsaglia's 1964 method)
+    for (;;) {
+        if (i == 0) {
+            const double r = zx[1];
+            double tx, ty;
+            do {
+                tx = std::log((static_cast<double>(next() >> 11) + 0.5) * 0x1.0p-53) / r;
+                ty = std::log((static_cast<double>(next() >> 11) + 0.5) * 0x1.0p-53);
+            } while (-2.0 * ty < tx * tx);
+            return x < 0.0 ? tx - r : r - tx;
+        }
+        if (zf[i + 1] + (zf[i] - zf[i + 1]) * uniform() < std::exp(-0.5 * x * x)) return x;
+        const std::uint64_t bits = next();
+        i = static_cast<int>(bits & 0xff);
+        x = (static_cast<double>(bits >> 11) * 0x1.0p-52 - 1.0) * zx[i];
+        if ((x < 0.0 ? -x : x) < zx[i + 1]) return x;
     }
-    double u, v, q;
-    do {
-        u = 2.0 * uniform() - 1.0;
-        v = 2.0 * uniform() - 1.0;
-        q = u * u + v * v;
-    } while (q >= 1.0 || q == 0.0);
-    const double f = std::sqrt(-2.0 * std::log(q) / q);
-    spare = v * f;
-    have_spare = true;
-    return u * f;
 }
 
 void SirTracker::set_walker_heading(int p, double psi)
@@ -213,11 +268,16 @@ void SirTracker::prepare_sole()
     const double L = config_.sole_length_m, W = config_.sole_width_m;
     for (int foot = 0; foot < 2; ++foot) {
         const double side = foot == 0 ? 1.0 : -1.0;  // the lateral edge: left of a left foot
-        for (int r = 0; r < 4; ++r)
+        for (int r = 0; r < 4; ++r) {
+            sole_centre_along_[foot][r] = kRegions[r].along * L;
+            sole_centre_left_[foot][r] = side * kRegions[r].lateral * W;
+            sole_half_along_[r] = kRegions[r].sd_along * L;
+            sole_half_across_[r] = kRegions[r].sd_across * W;
             for (int k = 0; k < 4; ++k) {
                 sole_along_[foot][4 * r + k] = (kRegions[r].along + (k & 1 ? 1.0 : -1.0) * kRegions[r].sd_along) * L;
                 sole_left_[foot][4 * r + k] = side * (kRegions[r].lateral + (k & 2 ? 1.0 : -1.0) * kRegions[r].sd_across) * W;
             }
+        }
     }
 }
 
@@ -280,31 +340,69 @@ void SirTracker::prepare_tiles(std::span<const float> frame)
 
 double SirTracker::tile_log_likelihood(int p)
 {
-    constexpr int kMaxPoints = 16, kMaxTiles = 2 * kMaxPoints;
+    constexpr int kMaxTiles = 32;
     int tiles[kMaxTiles];
     double u[2][kMaxTiles][3];
     double frac[2] = {0.0, 0.0};
     int nt = 0;
-    double px[kMaxPoints], py[kMaxPoints], pw[kMaxPoints];
+    const double pitch = g_.pitch_m, inv = 1.0 / pitch, wx = g_.width_m(), wy = g_.depth_m();
+    const int cols = g_.cols, rows = g_.rows;
+    const std::uint8_t beta = beta_[static_cast<std::size_t>(p)];
+    // Load w at (x, y) on tile (r, c), of foot `foot`: its share and moment arms.
+    const auto add = [&](int foot, int r, int c, double w, double x, double y) {
+        const int t = r * cols + c;
+        int k = 0;
+        while (k < nt && tiles[k] != t) ++k;
+        if (k == nt) {
+            tiles[nt] = t;
+            for (int f = 0; f < 2; ++f) u[f][nt][0] = u[f][nt][1] = u[f][nt][2] = 0.0;
+            ++nt;
+        }
+        u[foot][k][0] += w;
+        u[foot][k][1] += w * (x - (c + 0.5) * pitch);
+        u[foot][k][2] += w * (y - (r + 0.5) * pitch);
+        frac[foot] += w;
+    };
+    const auto point = [&](int foot, double w, double x, double y) {
+        // (floor::Geometry::tile_at and tile_centre, inline)
+        if (!(x >= 0.0 && y >= 0.0 && x <= wx && y <= wy)) return;
+        add(foot, std::min(rows - 1, static_cast<int>(y * inv)), std::min(cols - 1, static_cast<int>(x * inv)), w, x, y);
+    };
     for (int foot = 0; foot < 2; ++foot) {
-        const int n = sole_points(p, foot, px, py, pw);
-        const double inv = 1.0 / g_.pitch_m, wx = g_.width_m(), wy = g_.depth_m();
-        for (int i = 0; i < n; ++i) {
-            // (floor::Geometry::tile_at and tile_centre, inline)
-            if (!(px[i] >= 0.0 && py[i] >= 0.0 && px[i] <= wx && py[i] <= wy)) continue;
-            const int c = std::min(g_.cols - 1, static_cast<int>(px[i] * inv)), r = std::min(g_.rows - 1, static_cast<int>(py[i] * inv));
-            const int t = r * g_.cols + c;
-            int k = 0;
-            while (k < nt && tiles[k] != t) ++k;
-            if (k == nt) {
-                tiles[nt] = t;
-                for (int f = 0; f < 2; ++f) u[f][nt][0] = u[f][nt][1] = u[f][nt][2] = 0.0;
-                ++nt;
+        if (!(beta & (1u << foot))) continue;
+        const int o = foot * kFootRows;
+        const double cx = x_(o + 0, p), cy = x_(o + 1, p);
+        if (!config_.rolling_sole) {
+            point(foot, 1.0, cx, cy);
+            continue;
+        }
+        // The rolling sole (sole_points): each region's 2 x 2 points of a quarter of its
+        // weight; a region wholly on one tile adds its weight at its centre (the same sums).
+        const double c = aux_(foot * kAuxFoot + kCos, p), sn = aux_(foot * kAuxFoot + kSin, p);
+        const double tau = aux_(foot * kAuxFoot + kTau, p), stance = aux_(foot * kAuxFoot + kStanceDur, p);
+        const double s = stance >= kStanding ? 2.0 : tau / (stance > 0.0 ? stance : config_.stance_time_s);
+        double w[6];
+        roll_table().at(s, w);
+        for (int r = 0; r < 4; ++r) {
+            if (!(w[r] > 1e-4)) continue;
+            const double qa = sole_centre_along_[foot][r], ql = sole_centre_left_[foot][r];
+            const double qx = cx + qa * c - ql * sn, qy = cy + qa * sn + ql * c;
+            // The region's points are within (ea, el) of its centre along and across the foot.
+            const double ea = sole_half_along_[r], el = sole_half_across_[r];
+            const double ex = std::abs(ea * c) + std::abs(el * sn), ey = std::abs(ea * sn) + std::abs(el * c);
+            if (qx - ex >= 0.0 && qy - ey >= 0.0 && qx + ex <= wx && qy + ey <= wy) {
+                const int c0 = std::min(cols - 1, static_cast<int>((qx - ex) * inv)), c1 = std::min(cols - 1, static_cast<int>((qx + ex) * inv));
+                const int r0 = std::min(rows - 1, static_cast<int>((qy - ey) * inv)), r1 = std::min(rows - 1, static_cast<int>((qy + ey) * inv));
+                if (c0 == c1 && r0 == r1) {
+                    add(foot, r0, c0, w[r], qx, qy);
+                    continue;
+                }
             }
-            u[foot][k][0] += pw[i];
-            u[foot][k][1] += pw[i] * (px[i] - (c + 0.5) * g_.pitch_m);
-            u[foot][k][2] += pw[i] * (py[i] - (r + 0.5) * g_.pitch_m);
-            frac[foot] += pw[i];
+            const double pw = 0.25 * w[r];
+            for (int k = 0; k < 4; ++k) {
+                const double a = sole_along_[foot][4 * r + k], l = sole_left_[foot][4 * r + k];
+                point(foot, pw, cx + a * c - l * sn, cy + a * sn + l * c);
+            }
         }
     }
     // Q(a) = a' H a - 2 g' a: the change of the squared residuals of the touched tiles from
@@ -339,7 +437,7 @@ double SirTracker::tile_log_likelihood(int p)
                 mu[foot] = 0.5 * bw;
                 sd = std::max(sd, 0.3 * bw);
             } else {
-                mu[foot] = bw * gait_force(std::min(1.0, tau / stance));
+                mu[foot] = bw * gait_force_table().at(std::clamp(tau / stance, 0.0, 1.0));
             }
             lam[foot] = 1.0 / (sd * sd);
         }

@@ -337,13 +337,14 @@ private:
     bool on_floor(int particle, int foot) const;
     void prepare_sole();
 
-    // The gait model draws from its own generator (xoshiro256**, normals by Marsaglia's
-    // polar method in pairs): several times quicker than std::normal_distribution on
-    // mt19937_64, which the seed's filter keeps (its draws stay as they were).
+    // The gait model draws from its own generator (xoshiro256**, normals by a ziggurat of
+    // 256 layers: one 64-bit draw for 99% of them): many times quicker than
+    // std::normal_distribution on mt19937_64, which the seed's filter keeps (its draws stay
+    // as they were).
     struct FastRng {
         std::uint64_t s[4] = {};
-        double spare = 0.0;
-        bool have_spare = false;
+        const double* zx = nullptr;  // the ziggurat's layers: x_i and f(x_i), 257 each
+        const double* zf = nullptr;
         void seed(std::uint64_t v);
         std::uint64_t next()
         {
@@ -358,7 +359,15 @@ private:
             return out;
         }
         double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-        double normal();
+        double normal()
+        {
+            const std::uint64_t bits = next();
+            const int i = static_cast<int>(bits & 0xff);  // the layer (the low bits: xoshiro256** scrambles them)
+            const double x = (static_cast<double>(bits >> 11) * 0x1.0p-52 - 1.0) * zx[i];  // in (-x_i, x_i)
+            if ((x < 0.0 ? -x : x) < zx[i + 1]) return x;  // within the layer's rectangle under the curve
+            return normal_edge(i, x);
+        }
+        double normal_edge(int i, double x);  // the wedge or (i = 0) the tail
     };
     double gauss() { return fast_.normal(); }
     double unif() { return fast_.uniform(); }
@@ -413,6 +422,8 @@ private:
     // The rolling sole's 16 points (4 regions x 2 x 2) from the foot's midpoint, along it and
     // to its left, per foot (the right one mirrored): from the config, once.
     double sole_along_[2][16] = {}, sole_left_[2][16] = {};
+    double sole_centre_along_[2][4] = {}, sole_centre_left_[2][4] = {};  // the regions' centres
+    double sole_half_along_[4] = {}, sole_half_across_[4] = {};          // and half-spreads
 };
 
 }  // namespace niw::track
