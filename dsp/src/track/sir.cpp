@@ -134,8 +134,9 @@ const char* describe(FrameStatus s)
 }
 
 SirTracker::SirTracker(const floor::Geometry& g, const SirConfig& c, const InitialPose& init)
-    : g_(g), config_(c), init_(init), rng_(c.seed)
+    : g_(g), config_(c), init_(init)
 {
+    rng_.seed(c.seed);
     fast_.seed(c.seed);
     if (!g.valid()) throw std::invalid_argument("SirTracker: invalid floor geometry");
     if (const char* why = validate(c)) throw std::invalid_argument(std::string("SirTracker: ") + why);
@@ -168,8 +169,6 @@ SirTracker::SirTracker(const floor::Geometry& g, const SirConfig& c, const Initi
 void SirTracker::reset()
 {
     rng_.seed(config_.seed);
-    normal_.reset();
-    uniform_.reset();
     fast_.seed(config_.seed);
     x_.setZero();
     std::fill(beta_.begin(), beta_.end(), 0);
@@ -213,12 +212,12 @@ void SirTracker::initialise(std::span<const float> frame)
         for (int foot = 0; foot < 2; ++foot) {
             const int o = foot * kFootRows;
             const double side = foot == 0 ? 1.0 : -1.0;
-            x_(o + 0, p) = mx + side * lx + config_.initial_sigma_m * normal_(rng_);
-            x_(o + 1, p) = my + side * ly + config_.initial_sigma_m * normal_(rng_);
-            x_(o + 2, p) = th + config_.initial_sigma_rad * normal_(rng_);
+            x_(o + 0, p) = mx + side * lx + config_.initial_sigma_m * rng_.normal();
+            x_(o + 1, p) = my + side * ly + config_.initial_sigma_m * rng_.normal();
+            x_(o + 2, p) = th + config_.initial_sigma_rad * rng_.normal();
             for (int k = 3; k < kFootRows; ++k) x_(o + k, p) = 0.0;
         }
-        beta_[static_cast<std::size_t>(p)] = static_cast<std::uint8_t>(std::min(3.0, std::floor(4.0 * uniform_(rng_))));
+        beta_[static_cast<std::size_t>(p)] = static_cast<std::uint8_t>(std::min(3.0, std::floor(4.0 * rng_.uniform())));
     }
 }
 
@@ -394,7 +393,7 @@ void SirTracker::propagate(double dt)
         const double heading = config_.gait_swing ? walker_heading(x_, p) : 0.0;
         // Figure 3.5: no change with probability delta, else one foot's contact flips.
         std::uint8_t& beta = beta_[static_cast<std::size_t>(p)];
-        const double u = uniform_(rng_);
+        const double u = rng_.uniform();
         const std::uint8_t was = beta;
         if (u >= stay) beta ^= u < stay + (1.0 - stay) / 2.0 ? 1u : 2u;
         if (uses_aux())  // the time in each foot's contact state (for the rolling sole)
@@ -422,12 +421,12 @@ void SirTracker::propagate(double dt)
                                              wrap_angle(heading - pose(2)) / config_.swing_time_s);
                 vel_prev = vel;
                 vel = a * vel + (1.0 - a) * wanted;
-                pose(0) += vel(0) * dt + config_.swing_sigma_m * normal_(rng_);
-                pose(1) += vel(1) * dt + config_.swing_sigma_m * normal_(rng_);
-                pose(2) += vel(2) * dt + config_.noise_sigma_rad * normal_(rng_);
+                pose(0) += vel(0) * dt + config_.swing_sigma_m * rng_.normal();
+                pose(1) += vel(1) * dt + config_.swing_sigma_m * rng_.normal();
+                pose(2) += vel(2) * dt + config_.noise_sigma_rad * rng_.normal();
             } else {
-                const Eigen::Vector3d eta(config_.noise_sigma_m * normal_(rng_), config_.noise_sigma_m * normal_(rng_),
-                                          config_.noise_sigma_rad * normal_(rng_));
+                const Eigen::Vector3d eta(config_.noise_sigma_m * rng_.normal(), config_.noise_sigma_m * rng_.normal(),
+                                          config_.noise_sigma_rad * rng_.normal());
                 Eigen::Vector3d step = vel * dt + eta;
                 const double th = pose(2), c = std::cos(th), sn = std::sin(th);
                 if (config_.literal_gamma) {
@@ -444,9 +443,9 @@ void SirTracker::propagate(double dt)
                 vel = next;
             }
             // Roughening (3.5) on the configuration of both feet.
-            pose(0) += config_.roughen_sigma_m * normal_(rng_);
-            pose(1) += config_.roughen_sigma_m * normal_(rng_);
-            pose(2) += config_.roughen_sigma_rad * normal_(rng_);
+            pose(0) += config_.roughen_sigma_m * rng_.normal();
+            pose(1) += config_.roughen_sigma_m * rng_.normal();
+            pose(2) += config_.roughen_sigma_rad * rng_.normal();
         }
     }
 }
@@ -461,9 +460,9 @@ void SirTracker::resample()
     for (int p = 0; p < n; ++p) {
         int k;
         if (degenerate) {
-            k = std::min(n - 1, static_cast<int>(uniform_(rng_) * n));
+            k = std::min(n - 1, static_cast<int>(rng_.uniform() * n));
         } else {
-            const double target = uniform_(rng_) * total;
+            const double target = rng_.uniform() * total;
             k = static_cast<int>(std::upper_bound(cumulative_.data(), cumulative_.data() + n, target) - cumulative_.data());
             k = std::min(k, n - 1);
         }
@@ -482,7 +481,7 @@ void SirTracker::resample_systematic()
     const int n = config_.particles;
     const double total = cumulative_(n - 1);
     const double step = total / n;
-    double target = uniform_(rng_) * step;
+    double target = rng_.uniform() * step;
     int k = 0;
     for (int p = 0; p < n; ++p, target += step) {
         while (k < n - 1 && cumulative_(k) <= target) ++k;

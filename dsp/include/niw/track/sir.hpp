@@ -20,6 +20,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <span>
@@ -369,15 +370,50 @@ private:
         }
         double normal_edge(int i, double x);  // the wedge or (i = 0) the tail
     };
+    // The seed's filter's generator: mt19937_64, with uniform and normal deviates drawn
+    // from it as libstdc++'s std::uniform_real_distribution and std::normal_distribution
+    // (Marsaglia's polar method, in pairs) draw them, the same values, written out: its
+    // std::generate_canonical takes a long-double logarithm per call, half the seed's
+    // filter's time.
+    struct SeedRng {
+        std::mt19937_64 engine;
+        double saved = 0.0;
+        bool have_saved = false;
+        void seed(std::uint64_t v)
+        {
+            engine.seed(v);
+            have_saved = false;
+        }
+        double uniform()  // [0, 1)
+        {
+            const double u = static_cast<double>(engine()) * 0x1.0p-64;
+            return u < 1.0 ? u : 0x1.fffffffffffffp-1;
+        }
+        double normal()
+        {
+            if (have_saved) {
+                have_saved = false;
+                return saved * 1.0 + 0.0;
+            }
+            double x, y, r2;
+            do {
+                x = 2.0 * uniform() - 1.0;
+                y = 2.0 * uniform() - 1.0;
+                r2 = x * x + y * y;
+            } while (r2 > 1.0 || r2 == 0.0);
+            const double mult = std::sqrt(-2.0 * std::log(r2) / r2);
+            saved = x * mult;
+            have_saved = true;
+            return y * mult * 1.0 + 0.0;
+        }
+    };
     double gauss() { return fast_.normal(); }
     double unif() { return fast_.uniform(); }
 
     floor::Geometry g_;
     SirConfig config_;
     InitialPose init_;
-    std::mt19937_64 rng_;
-    std::normal_distribution<double> normal_{0.0, 1.0};
-    std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+    SeedRng rng_;
     FastRng fast_;
 
     Eigen::Matrix<double, 18, Eigen::Dynamic> x_, scratch_;
