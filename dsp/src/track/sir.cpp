@@ -224,7 +224,7 @@ void SirTracker::initialise(std::span<const float> frame)
 double SirTracker::log_prior(int p) const
 {
     const double dx = x_(0, p) - x_(kFootRows + 0, p), dy = x_(1, p) - x_(kFootRows + 1, p);
-    const double width = std::hypot(dx, dy);
+    const double width = config_.gait_model ? std::sqrt(dx * dx + dy * dy) : std::hypot(dx, dy);
     double angle;
     if (config_.gait_model) {  // (a quicker wrap, as in sir_gait.cpp)
         const double v = x_(2, p) - x_(kFootRows + 2, p), pi = std::numbers::pi;
@@ -246,10 +246,10 @@ double SirTracker::log_prior(int p) const
             ch = std::cos(h), sh = std::sin(h);
         }
         const double lateral = -sh * dx + ch * dy;  // left's offset to the left of right
-        double out = std::max(0.0, width - config_.max_reach_m);
-        out = std::hypot(out, std::max(0.0, config_.min_width_m - lateral));
-        out = std::hypot(out, std::max(0.0, lateral - config_.max_width_m));
-        q += (out / config_.limit_sigma_m) * (out / config_.limit_sigma_m);
+        // (the squared distance outside the limits)
+        const double o1 = std::max(0.0, width - config_.max_reach_m), o2 = std::max(0.0, config_.min_width_m - lateral),
+                     o3 = std::max(0.0, lateral - config_.max_width_m);
+        q += (o1 * o1 + o2 * o2 + o3 * o3) / (config_.limit_sigma_m * config_.limit_sigma_m);
         const double close = std::max(0.0, config_.min_apart_m - width);  // the soles overlap
         q += (close / 0.01) * (close / 0.01);
     }

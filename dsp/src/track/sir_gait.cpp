@@ -27,6 +27,29 @@ double wrap(double a)
     return a - 2.0 * kPi * std::nearbyint(a * (0.5 / kPi));
 }
 
+// sin and cos of a (|a| up to ~1e6): a reduced by the nearest multiple k of pi/2 (pi/2 in two
+// parts, the first with 33 bits: k pi/2 exact), then their Taylor series to the 15th and 16th
+// power on [-pi/4, pi/4] (truncation below 1e-16), swapped by the quadrant: within a few
+// units in the last place of std::sin and std::cos, at a third of their cost.
+void sin_cos(double a, double& s, double& c)
+{
+    constexpr double kPio2Hi = 1.57079632673412561417, kPio2Lo = 6.07710050650619224932e-11;
+    const long k = static_cast<long>(a * (2.0 / kPi) + (a >= 0.0 ? 0.5 : -0.5));
+    const double r = (a - static_cast<double>(k) * kPio2Hi) - static_cast<double>(k) * kPio2Lo, r2 = r * r;
+    const double sr =
+        r + r * r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 + r2 * (1.0 / 362880 + r2 * (-1.0 / 39916800 +
+            r2 * (1.0 / 6227020800.0 + r2 * (-1.0 / 1307674368000.0)))))));
+    const double cr =
+        1.0 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 + r2 * (-1.0 / 3628800 +
+              r2 * (1.0 / 479001600.0 + r2 * (-1.0 / 87178291200.0 + r2 * (1.0 / 20922789888000.0))))))));
+    switch (k & 3) {
+    case 0: s = sr, c = cr; break;
+    case 1: s = cr, c = -sr; break;
+    case 2: s = -sr, c = -cr; break;
+    default: s = -cr, c = sr; break;
+    }
+}
+
 double smoothstep(double a, double b, double x)
 {
     if (x <= a) return 0.0;
@@ -82,14 +105,15 @@ struct RollTable {
             for (int r = 0; r < 4; ++r) e[static_cast<std::size_t>(r)] = w[r], e[4] += w[r] * kRegions[r].along, e[5] += w[r] * kRegions[r].lateral;
         }
     }
-    void at(double s, double* out) const
+    // out[k] for k in [k0, k1): the regions' weights 0-3, the centre of pressure 4-5
+    void at(double s, double* out, int k0 = 0, int k1 = 6) const
     {
         const double x = std::clamp(s, 0.0, 1.3) / 1.3 * kSteps;
         const int i = std::min(kSteps - 1, static_cast<int>(x));
         const double f = x - i;
         const auto& a = v[static_cast<std::size_t>(i)];
         const auto& b = v[static_cast<std::size_t>(i) + 1];
-        for (int k = 0; k < 6; ++k) out[k] = a[static_cast<std::size_t>(k)] + f * (b[static_cast<std::size_t>(k)] - a[static_cast<std::size_t>(k)]);
+        for (int k = k0; k < k1; ++k) out[k] = a[static_cast<std::size_t>(k)] + f * (b[static_cast<std::size_t>(k)] - a[static_cast<std::size_t>(k)]);
     }
 };
 const RollTable& roll_table()
@@ -103,7 +127,7 @@ const RollTable& roll_table()
 void cop_offset(double s, double length, double width, double& along, double& lateral)
 {
     double e[6];
-    roll_table().at(s, e);
+    roll_table().at(s, e, 4, 6);
     along = e[4] * length;
     lateral = e[5] * width;
 }
@@ -212,15 +236,13 @@ double SirTracker::FastRng::normal_edge(int i, double x)
 void SirTracker::set_walker_heading(int p, double psi)
 {
     aux_(kAuxHeading, p) = psi;
-    aux_(kAuxHeading + 1, p) = std::cos(psi);
-    aux_(kAuxHeading + 2, p) = std::sin(psi);
+    sin_cos(psi, aux_(kAuxHeading + 2, p), aux_(kAuxHeading + 1, p));
 }
 
 void SirTracker::set_heading(int p, int foot, double theta)
 {
     x_(foot * kFootRows + 2, p) = theta;
-    aux_(foot * kAuxFoot + kCos, p) = std::cos(theta);
-    aux_(foot * kAuxFoot + kSin, p) = std::sin(theta);
+    sin_cos(theta, aux_(foot * kAuxFoot + kSin, p), aux_(foot * kAuxFoot + kCos, p));
 }
 
 int SirTracker::sole_points(int p, int foot, double* px, double* py, double* pw) const
@@ -382,7 +404,7 @@ double SirTracker::tile_log_likelihood(int p)
         const double tau = aux_(foot * kAuxFoot + kTau, p), stance = aux_(foot * kAuxFoot + kStanceDur, p);
         const double s = stance >= kStanding ? 2.0 : tau / (stance > 0.0 ? stance : config_.stance_time_s);
         double w[6];
-        roll_table().at(s, w);
+        roll_table().at(s, w, 0, 4);
         for (int r = 0; r < 4; ++r) {
             if (!(w[r] > 1e-4)) continue;
             const double qa = sole_centre_along_[foot][r], ql = sole_centre_left_[foot][r];
