@@ -16,8 +16,9 @@ constexpr int kFootRows = 9;
 
 double wrap_angle(double a)
 {
-    a = std::remainder(a, 2.0 * std::numbers::pi);
-    return a;
+    // (std::remainder returns a itself on [-pi, pi]: the quotient rounds to 0, half to even)
+    if (a >= -std::numbers::pi && a <= std::numbers::pi) return a;
+    return std::remainder(a, 2.0 * std::numbers::pi);
 }
 
 // The walker's heading: the circular mean of the two feet's headings.
