@@ -8,6 +8,7 @@
 // 3.3-3.7 M/s. The issue's 10 M/s is not reached (see the report of issue 4).
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
 #include <vector>
 
 #include "niw/floor/geometry.hpp"
@@ -39,15 +40,22 @@ void BM_SirUpdate(benchmark::State& state)
     niw::track::SirTracker tracker(g, c);
     double t = 0.0;
     std::size_t k = 0;
+    std::int64_t busy = 0;  // frames the filter ran on (not waiting for a walker)
     for (auto _ : state) {
         // Time runs on across repetitions of the recording.
-        tracker.update(t, frames[k]);
+        busy += tracker.update(t, frames[k]) == niw::track::FrameStatus::ok;
         t += 0.05;
         k = (k + 1) % frames.size();
         benchmark::DoNotOptimize(tracker.estimate());
     }
     state.counters["particle_updates_per_s"] =
         benchmark::Counter(static_cast<double>(state.iterations()) * c.particles, benchmark::Counter::kIsRate);
+    // The improved filter restarts when the floor has been empty for 0.5 s and then waits
+    // (next to no work) for the walker's next entry: about half of this recording's frames
+    // (the cross walk turns round beyond the floor's edges). The updates of the frames it
+    // ran on, per second of all the frames' time:
+    state.counters["busy_updates_per_s"] =
+        benchmark::Counter(static_cast<double>(busy) * c.particles, benchmark::Counter::kIsRate);
 }
 // Second argument: 0 the faithful filter, 1 SirConfig::improved(), 2 improvements 1-8.
 BENCHMARK(BM_SirUpdate)->ArgNames({"particles", "improved"})->ArgsProduct({{200, 1000, 10000}, {0, 1, 2}});

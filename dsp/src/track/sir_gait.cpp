@@ -15,6 +15,8 @@ namespace niw::track {
 namespace {
 
 constexpr int kFootRows = 9;  // as in sir.cpp
+// (kCos and kSin: of the heading of a foot in contact, kept by set_heading; a foot in the
+// air has its heading only, the swing's path sets it every step)
 enum AuxRow { kTau = 0, kStartX, kStartY, kStartTh, kLandX, kLandY, kLandTh, kSwingDur, kLoad, kKind, kStanceDur, kSeen, kCos, kSin };
 constexpr double kStanding = 1e9;
 constexpr int kMaxGains = 64;  // gaining tiles considered by the landing proposal  // the stance duration of a standing foot
@@ -35,19 +37,18 @@ void sin_cos(double a, double& s, double& c)
 {
     constexpr double kPio2Hi = 1.57079632673412561417, kPio2Lo = 6.07710050650619224932e-11;
     const long k = static_cast<long>(a * (2.0 / kPi) + (a >= 0.0 ? 0.5 : -0.5));
-    const double r = (a - static_cast<double>(k) * kPio2Hi) - static_cast<double>(k) * kPio2Lo, r2 = r * r;
-    const double sr =
-        r + r * r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 + r2 * (1.0 / 362880 + r2 * (-1.0 / 39916800 +
-            r2 * (1.0 / 6227020800.0 + r2 * (-1.0 / 1307674368000.0)))))));
-    const double cr =
-        1.0 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 + r2 * (-1.0 / 3628800 +
-              r2 * (1.0 / 479001600.0 + r2 * (-1.0 / 87178291200.0 + r2 * (1.0 / 20922789888000.0))))))));
-    switch (k & 3) {
-    case 0: s = sr, c = cr; break;
-    case 1: s = cr, c = -sr; break;
-    case 2: s = -sr, c = -cr; break;
-    default: s = -cr, c = sr; break;
-    }
+    const double r = (a - static_cast<double>(k) * kPio2Hi) - static_cast<double>(k) * kPio2Lo;
+    const double r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+    // (the polynomials in r2 by Estrin's scheme: pairs, then pairs of pairs)
+    const double ps = (-1.0 / 6 + r2 * (1.0 / 120)) + r4 * (-1.0 / 5040 + r2 * (1.0 / 362880)) +
+                      r8 * ((-1.0 / 39916800 + r2 * (1.0 / 6227020800.0)) + r4 * (-1.0 / 1307674368000.0));
+    const double pc = (-0.5 + r2 * (1.0 / 24)) + r4 * (-1.0 / 720 + r2 * (1.0 / 40320)) +
+                      r8 * ((-1.0 / 3628800 + r2 * (1.0 / 479001600.0)) + r4 * (-1.0 / 87178291200.0 + r2 * (1.0 / 20922789888000.0)));
+    const double sr = r + r * r2 * ps, cr = 1.0 + r2 * pc;
+    const bool odd = k & 1;
+    const double a0 = odd ? cr : sr, b0 = odd ? sr : cr;
+    s = k & 2 ? -a0 : a0;
+    c = (k + 1) & 2 ? -b0 : b0;
 }
 
 double smoothstep(double a, double b, double x)
@@ -577,7 +578,8 @@ void SirTracker::refresh_swings()
             const double w = min_jerk(aux_(a + kTau, p) / aux_(a + kSwingDur, p));
             x_(o + 0, p) = aux_(a + kStartX, p) + w * (aux_(a + kLandX, p) - aux_(a + kStartX, p));
             x_(o + 1, p) = aux_(a + kStartY, p) + w * (aux_(a + kLandY, p) - aux_(a + kStartY, p));
-            set_heading(p, foot, wrap(aux_(a + kStartTh, p) + w * wrap(aux_(a + kLandTh, p) - aux_(a + kStartTh, p))));
+            // (a foot in the air keeps no cosine and sine of its heading: see kCos)
+            x_(o + 2, p) = wrap(aux_(a + kStartTh, p) + w * wrap(aux_(a + kLandTh, p) - aux_(a + kStartTh, p)));
         }
     }
 }
@@ -800,7 +802,7 @@ void SirTracker::propagate_gait(double dt)
             x_(o + 5, p) = wrap(nt - pose(2)) / dt;
             pose(0) = nx;
             pose(1) = ny;
-            set_heading(p, foot, wrap(nt));
+            pose(2) = wrap(nt);  // (no cosine and sine in the air: see kCos)
         }
     }
 }
@@ -949,8 +951,15 @@ void SirTracker::estimate_gait()
             const int o = foot * kFootRows;
             acc[foot][0] += v * x_(o + 0, p);
             acc[foot][1] += v * x_(o + 1, p);
-            acc[foot][2] += v * aux_(foot * kAuxFoot + kCos, p);
-            acc[foot][3] += v * aux_(foot * kAuxFoot + kSin, p);
+            if ((beta_[static_cast<std::size_t>(p)] >> foot) & 1u) {
+                acc[foot][2] += v * aux_(foot * kAuxFoot + kCos, p);
+                acc[foot][3] += v * aux_(foot * kAuxFoot + kSin, p);
+            } else {  // (a foot in the air keeps no cosine and sine of its heading)
+                double sn, cs;
+                sin_cos(x_(o + 2, p), sn, cs);
+                acc[foot][2] += v * cs;
+                acc[foot][3] += v * sn;
+            }
             if ((beta_[static_cast<std::size_t>(p)] >> foot) & 1u && on_floor(p, foot)) acc[foot][4] += v;
         }
     }
