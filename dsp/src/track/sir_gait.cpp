@@ -642,10 +642,9 @@ void SirTracker::resample_grouped()
     beta_.swap(beta_scratch_);
     aux_.swap(aux_scratch_);
     const double top = std::max(alive[0] ? mass[0] / quota[0] : 0.0, alive[1] ? mass[1] / quota[1] : 0.0);
-    for (int p = 0; p < n; ++p) {
-        const int g = aux_(kAuxGroup, p) > 0.5 ? 1 : 0;
-        w_(p) = std::log(mass[g] / quota[g] / top);
-    }
+    double lw[2];
+    for (int g = 0; g < 2; ++g) lw[g] = quota[g] > 0 ? std::log(mass[g] / quota[g] / top) : 0.0;
+    for (int p = 0; p < n; ++p) w_(p) = lw[aux_(kAuxGroup, p) > 0.5 ? 1 : 0];
 }
 
 void SirTracker::propagate_gait(double dt)
