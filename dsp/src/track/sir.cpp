@@ -163,7 +163,7 @@ SirTracker::SirTracker(const floor::Geometry& g, const SirConfig& c, const Initi
         gain_x_.setZero(g.tiles());
         gain_y_.setZero(g.tiles());
         gain_tiles_.assign(static_cast<std::size_t>(g.tiles()), 0);
-        prepare_sole();
+        prepare_constants();
     }
 }
 
@@ -224,50 +224,22 @@ void SirTracker::initialise(std::span<const float> frame)
 
 double SirTracker::log_prior(int p) const
 {
+    // (the gait model's: log_prior_gait, sir_gait.cpp)
     const double dx = x_(0, p) - x_(kFootRows + 0, p), dy = x_(1, p) - x_(kFootRows + 1, p);
-    const double width = config_.gait_model ? std::sqrt(dx * dx + dy * dy) : std::hypot(dx, dy);
-    double angle;
-    if (config_.gait_model) {  // (a quicker wrap, as in sir_gait.cpp)
-        const double v = x_(2, p) - x_(kFootRows + 2, p), pi = std::numbers::pi;
-        angle = std::abs(v >= -pi && v <= pi ? v : v - 2.0 * pi * std::nearbyint(v * (0.5 / pi)));
-    } else {
-        angle = std::abs(wrap_angle(x_(2, p) - x_(kFootRows + 2, p)));
-    }
+    const double width = std::hypot(dx, dy);
+    const double angle = std::abs(wrap_angle(x_(2, p) - x_(kFootRows + 2, p)));
     const double zs = (width - config_.stance_mean_m) / config_.stance_sigma_m;
     const double za = (angle - config_.angle_mean_rad) / config_.angle_sigma_rad;
     double q = zs * zs + za * za;
     if (config_.kinematic_limits) {
-        // (with the gait model the heading the walker took at the last step, its cosine and
-        // sine kept with it)
-        double ch, sh;
-        if (config_.gait_model) {
-            ch = aux_(kAuxHeading + 1, p), sh = aux_(kAuxHeading + 2, p);
-        } else {
-            const double h = walker_heading(x_, p);
-            ch = std::cos(h), sh = std::sin(h);
-        }
-        const double lateral = -sh * dx + ch * dy;  // left's offset to the left of right
+        const double h = walker_heading(x_, p);
+        const double lateral = -std::sin(h) * dx + std::cos(h) * dy;  // left's offset to the left of right
         // (the squared distance outside the limits)
         const double o1 = std::max(0.0, width - config_.max_reach_m), o2 = std::max(0.0, config_.min_width_m - lateral),
                      o3 = std::max(0.0, lateral - config_.max_width_m);
         q += (o1 * o1 + o2 * o2 + o3 * o3) / (config_.limit_sigma_m * config_.limit_sigma_m);
         const double close = std::max(0.0, config_.min_apart_m - width);  // the soles overlap
         q += (close / 0.01) * (close / 0.01);
-    }
-    if (config_.gait_model && config_.toe_out_sigma_rad > 0.0) {
-        const auto wrap = [](double v) {  // (quicker than std::remainder; v is near [-pi, pi])
-            constexpr double pi = std::numbers::pi;
-            return v >= -pi && v <= pi ? v : v - 2.0 * pi * std::nearbyint(v * (0.5 / pi));
-        };
-        // The foot put down last points along the walker's heading, turned out by
-        // toe_out_rad (the one before may still point the way the walker turned from).
-        const std::uint8_t beta = beta_[static_cast<std::size_t>(p)];
-        const int last = beta == 3 ? (aux_(0, p) <= aux_(kAuxFoot, p) ? 0 : 1) : (beta & 1u ? 0 : 1);
-        for (int foot = 0; foot < 2; ++foot) {
-            if (!(beta & (1u << foot)) || foot != last) continue;
-            const double d = wrap(x_(foot * kFootRows + 2, p) - aux_(kAuxHeading, p) - (foot ? -1.0 : 1.0) * config_.toe_out_rad);
-            q += (d / config_.toe_out_sigma_rad) * (d / config_.toe_out_sigma_rad);
-        }
     }
     return -0.5 * q;
 }
@@ -573,7 +545,7 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
             // The tile likelihood is a logarithm already (S of the MAP particle below).
             const double l = tile_log_likelihood(p);
             if (config_.log_weights)
-                w_(p) = (keep ? w_(p) : 0.0) + correction_(p) + log_prior(p) + power * l;
+                w_(p) = (keep ? w_(p) : 0.0) + correction_(p) + (config_.gait_model ? log_prior_gait(p) : log_prior(p)) + power * l;
             else
                 w_(p) = (keep ? w_(p) : 1.0) * prior(p) * std::exp(power * l);
             if (w_(p) > best_w) best_w = w_(p), best = p;
@@ -581,7 +553,7 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
         }
         const double s = similarity(p, body_n);
         if (config_.log_weights)
-            w_(p) = (keep ? w_(p) : 0.0) + (uses_aux() ? correction_(p) : 0.0) + log_prior(p) +
+            w_(p) = (keep ? w_(p) : 0.0) + (uses_aux() ? correction_(p) : 0.0) + (config_.gait_model ? log_prior_gait(p) : log_prior(p)) +
                    config_.likelihood_power * std::log(std::max(s, std::numeric_limits<double>::min()));
         else
             w_(p) = (keep ? w_(p) : 1.0) * prior(p) * (config_.likelihood_power == 1.0 ? s : std::pow(s, config_.likelihood_power));  // 3.2

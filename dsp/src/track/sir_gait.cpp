@@ -109,7 +109,7 @@ struct RollTable {
     // out[k] for k in [k0, k1): the regions' weights 0-3, the centre of pressure 4-5
     void at(double s, double* out, int k0 = 0, int k1 = 6) const
     {
-        const double x = std::clamp(s, 0.0, 1.3) / 1.3 * kSteps;
+        const double x = std::clamp(s, 0.0, 1.3) * (kSteps / 1.3);
         const int i = std::min(kSteps - 1, static_cast<int>(x));
         const double f = x - i;
         const auto& a = v[static_cast<std::size_t>(i)];
@@ -286,8 +286,13 @@ bool SirTracker::on_floor(int p, int foot) const
     return in(cx, cy) || in(cx + c, cy + s) || in(cx - c, cy - s);
 }
 
-void SirTracker::prepare_sole()
+void SirTracker::prepare_constants()
 {
+    inv_.stance_sigma = 1.0 / config_.stance_sigma_m;
+    inv_.angle_sigma = 1.0 / config_.angle_sigma_rad;
+    inv_.limit_var = 1.0 / (config_.limit_sigma_m * config_.limit_sigma_m);
+    inv_.toe_out_sigma = config_.toe_out_sigma_rad > 0.0 ? 1.0 / config_.toe_out_sigma_rad : 0.0;
+    inv_.stance_roughen_time = 1.0 / config_.stance_roughen_time_s;
     const double L = config_.sole_length_m, W = config_.sole_width_m;
     for (int foot = 0; foot < 2; ++foot) {
         const double side = foot == 0 ? 1.0 : -1.0;  // the lateral edge: left of a left foot
@@ -358,6 +363,10 @@ void SirTracker::prepare_tiles(std::span<const float> frame)
     if (config_.body_weight_n > 0.0) body_n_est_ = config_.body_weight_n;
     else if (!(body_n_est_ > 0.0)) body_n_est_ = config_.typical_body_n;
     else if (total > 0.5 * body_n_est_) body_n_est_ += (total - body_n_est_) * std::min(1.0, frame_dt_ / 3.0);
+    // The load prior's inverse variances (tile_log_likelihood): walking, standing.
+    const double sd = config_.load_prior_sigma * body_n_est_;
+    load_lam_[0] = sd > 0.0 ? 1.0 / (sd * sd) : 0.0;
+    load_lam_[1] = sd > 0.0 ? 1.0 / (std::max(sd, 0.3 * body_n_est_) * std::max(sd, 0.3 * body_n_est_)) : 0.0;
     load_ref_n_ = config_.load_cap * std::max(config_.body_weight_n > 0.0 ? config_.body_weight_n : body_seen_n_, config_.typical_body_n);
 }
 
@@ -391,10 +400,17 @@ double SirTracker::tile_log_likelihood(int p)
         if (!(x >= 0.0 && y >= 0.0 && x <= wx && y <= wy)) return;
         add(foot, std::min(rows - 1, static_cast<int>(y * inv)), std::min(cols - 1, static_cast<int>(x * inv)), w, x, y);
     };
+    double phase[2] = {0.0, 0.0};  // of a foot in contact: its stance phase (2: standing)
+    double load_phase[2] = {0.0, 0.0};  // the same for the load prior (no stance drawn: inf)
+    bool standing[2] = {false, false};
     for (int foot = 0; foot < 2; ++foot) {
         if (!(beta & (1u << foot))) continue;
         const int o = foot * kFootRows;
         const double cx = x_(o + 0, p), cy = x_(o + 1, p);
+        const double tau = aux_(foot * kAuxFoot + kTau, p), stance = aux_(foot * kAuxFoot + kStanceDur, p);
+        standing[foot] = stance >= kStanding;
+        const double s = phase[foot] = standing[foot] ? 2.0 : tau / (stance > 0.0 ? stance : config_.stance_time_s);
+        load_phase[foot] = stance > 0.0 ? s : tau / stance;
         if (!config_.rolling_sole) {
             point(foot, 1.0, cx, cy);
             continue;
@@ -402,8 +418,6 @@ double SirTracker::tile_log_likelihood(int p)
         // The rolling sole (sole_points): each region's 2 x 2 points of a quarter of its
         // weight; a region wholly on one tile adds its weight at its centre (the same sums).
         const double c = aux_(foot * kAuxFoot + kCos, p), sn = aux_(foot * kAuxFoot + kSin, p);
-        const double tau = aux_(foot * kAuxFoot + kTau, p), stance = aux_(foot * kAuxFoot + kStanceDur, p);
-        const double s = stance >= kStanding ? 2.0 : tau / (stance > 0.0 ? stance : config_.stance_time_s);
         double w[6];
         roll_table().at(s, w, 0, 4);
         for (int r = 0; r < 4; ++r) {
@@ -453,16 +467,15 @@ double SirTracker::tile_log_likelihood(int p)
     if (config_.load_prior_sigma > 0.0) {
         const double bw = body_n_est_;
         for (int foot = 0; foot < 2; ++foot) {
-            if (!(beta_[static_cast<std::size_t>(p)] & (1u << foot))) continue;
-            const double stance = aux_(foot * kAuxFoot + kStanceDur, p), tau = aux_(foot * kAuxFoot + kTau, p);
-            double sd = config_.load_prior_sigma * bw;
-            if (stance >= kStanding) {
+            if (!(beta & (1u << foot))) continue;
+            // (the inverse variances from prepare_tiles; the stance phase as for the sole)
+            if (standing[foot]) {
                 mu[foot] = 0.5 * bw;
-                sd = std::max(sd, 0.3 * bw);
+                lam[foot] = load_lam_[1];
             } else {
-                mu[foot] = bw * gait_force_table().at(std::clamp(tau / stance, 0.0, 1.0));
+                mu[foot] = bw * gait_force_table().at(std::max(0.0, std::min(1.0, load_phase[foot])));  // (NaN: 1)
+                lam[foot] = load_lam_[0];
             }
-            lam[foot] = 1.0 / (sd * sd);
         }
         H00 += lam[0], H11 += lam[1];
         g0 += lam[0] * mu[0], g1 += lam[1] * mu[1];
@@ -476,8 +489,9 @@ double SirTracker::tile_log_likelihood(int p)
         const double det = H00 * H11 - H01 * H01;
         bool inside = false;
         if (det > 1e-12 * H00 * H11) {
-            a0 = (H11 * g0 - H01 * g1) / det;
-            a1 = (H00 * g1 - H01 * g0) / det;
+            const double inv_det = 1.0 / det;
+            a0 = (H11 * g0 - H01 * g1) * inv_det;
+            a1 = (H00 * g1 - H01 * g0) * inv_det;
             inside = a0 >= lo0 && a1 >= lo1 && a0 <= hi && a1 <= hi;
         }
         if (!inside) {
@@ -499,6 +513,40 @@ double SirTracker::tile_log_likelihood(int p)
     aux_(kLoad, p) = a0;
     aux_(kAuxFoot + kLoad, p) = a1;
     return -0.5 * (Q(a0, a1) + lam[0] * mu[0] * mu[0] + lam[1] * mu[1] * mu[1]);
+}
+
+// log_prior with the gait model: the same priors, the kinematic limits across the heading
+// the walker took at the last step (its cosine and sine kept with it), and the toe-out of the
+// foot put down last; divisions by the config's sigmas as products (inv_).
+double SirTracker::log_prior_gait(int p) const
+{
+    const double dx = x_(0, p) - x_(kFootRows + 0, p), dy = x_(1, p) - x_(kFootRows + 1, p);
+    const double width = std::sqrt(dx * dx + dy * dy);
+    const double angle = std::abs(wrap(x_(2, p) - x_(kFootRows + 2, p)));
+    const double zs = (width - config_.stance_mean_m) * inv_.stance_sigma;
+    const double za = (angle - config_.angle_mean_rad) * inv_.angle_sigma;
+    double q = zs * zs + za * za;
+    if (config_.kinematic_limits) {
+        const double ch = aux_(kAuxHeading + 1, p), sh = aux_(kAuxHeading + 2, p);
+        const double lateral = -sh * dx + ch * dy;  // left's offset to the left of right
+        const double o1 = std::max(0.0, width - config_.max_reach_m), o2 = std::max(0.0, config_.min_width_m - lateral),
+                     o3 = std::max(0.0, lateral - config_.max_width_m);
+        q += (o1 * o1 + o2 * o2 + o3 * o3) * inv_.limit_var;
+        const double close = std::max(0.0, config_.min_apart_m - width) * 100.0;  // the soles overlap (1 cm)
+        q += close * close;
+    }
+    if (config_.toe_out_sigma_rad > 0.0) {
+        // The foot put down last points along the walker's heading, turned out by
+        // toe_out_rad (the one before may still point the way the walker turned from).
+        const std::uint8_t beta = beta_[static_cast<std::size_t>(p)];
+        const int last = beta == 3 ? (aux_(0, p) <= aux_(kAuxFoot, p) ? 0 : 1) : (beta & 1u ? 0 : 1);
+        if (beta & (1u << last)) {
+            const double d = wrap(x_(last * kFootRows + 2, p) - aux_(kAuxHeading, p) - (last ? -1.0 : 1.0) * config_.toe_out_rad) *
+                             inv_.toe_out_sigma;
+            q += d * d;
+        }
+    }
+    return -0.5 * q;
 }
 
 // The walker's heading as `foot` lifts (its lift-off in the aux rows) and the other foot
@@ -654,6 +702,7 @@ void SirTracker::propagate_gait(double dt)
     const double eps = gain_count_ > 0 && proposals_on_ ? config_.landing_proposal : 0.0;
     const double ps = config_.proposal_sigma_m;
     const double rough = std::sqrt(dt / 0.05);  // roughening per frame at 20 Hz, as a diffusion
+    const double inv_dt = 1.0 / dt;
     for (int p = 0; p < config_.particles; ++p) {
         if (flip > 0.0 && unif() < flip) flip_labels(p);
         std::uint8_t& beta = beta_[static_cast<std::size_t>(p)];
@@ -690,12 +739,12 @@ void SirTracker::propagate_gait(double dt)
                     // accumulate (the kernel of a static parameter's filter).
                     aux_(a + kTau, p) = tau;
                     const double seen = aux_(a + kSeen, p) += dt;
-                    const double k = rough / (1.0 + std::min(seen, 10.0) / config_.stance_roughen_time_s);
+                    const double k = rough / (1.0 + std::min(seen, 10.0) * inv_.stance_roughen_time);
                     pose(0) += k * config_.stance_roughen_m * gauss();
                     pose(1) += k * config_.stance_roughen_m * gauss();
                     const double turn = k * config_.stance_roughen_rad * gauss(), t2 = turn * turn;
                     // cos and sin of the small angle `turn`, by their series
-                    const double ct = 1.0 - t2 / 2.0 * (1.0 - t2 / 12.0), st = turn * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0));
+                    const double ct = 1.0 - t2 * 0.5 * (1.0 - t2 * (1.0 / 12.0)), st = turn * (1.0 - t2 * (1.0 / 6.0) * (1.0 - t2 * 0.05));
                     if (config_.rolling_sole) {
                         // Turn about the foot's centre of pressure, which the frame pins down,
                         // not about its midpoint, which it does not (early in a stance the
@@ -796,9 +845,9 @@ void SirTracker::propagate_gait(double dt)
             x_(o + 6, p) = x_(o + 3, p);
             x_(o + 7, p) = x_(o + 4, p);
             x_(o + 8, p) = x_(o + 5, p);
-            x_(o + 3, p) = (nx - pose(0)) / dt;
-            x_(o + 4, p) = (ny - pose(1)) / dt;
-            x_(o + 5, p) = wrap(nt - pose(2)) / dt;
+            x_(o + 3, p) = (nx - pose(0)) * inv_dt;
+            x_(o + 4, p) = (ny - pose(1)) * inv_dt;
+            x_(o + 5, p) = wrap(nt - pose(2)) * inv_dt;
             pose(0) = nx;
             pose(1) = ny;
             pose(2) = wrap(nt);  // (no cosine and sine in the air: see kCos)

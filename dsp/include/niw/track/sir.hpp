@@ -318,6 +318,7 @@ private:
     void resample();
     void resample_systematic();
     double log_prior(int particle) const;
+    double log_prior_gait(int particle) const;
     void propagate(double dt);
     // The gait model, the rolling sole and the tile likelihood (sir_gait.cpp).
     bool uses_aux() const { return config_.gait_model || config_.rolling_sole || config_.tile_likelihood; }
@@ -336,7 +337,7 @@ private:
     double tile_log_likelihood(int particle);
     void estimate_gait();  // (from expw_)
     bool on_floor(int particle, int foot) const;
-    void prepare_sole();
+    void prepare_constants();
 
     // The gait model draws from its own generator (xoshiro256**, normals by a ziggurat of
     // 256 layers: one 64-bit draw for 99% of them): many times quicker than
@@ -455,11 +456,16 @@ private:
     int shown_group_ = -1;        // the label group the estimate came from (label_groups)
     bool proposals_on_ = true;    // this step of the gait model may use the frame's landings
     double load_ref_n_ = 0.0;   // the most one foot may carry
+    double load_lam_[2] = {0.0, 0.0};  // the load prior's inverse variances, walking and standing
     // The rolling sole's 16 points (4 regions x 2 x 2) from the foot's midpoint, along it and
     // to its left, per foot (the right one mirrored): from the config, once.
     double sole_along_[2][16] = {}, sole_left_[2][16] = {};
     double sole_centre_along_[2][4] = {}, sole_centre_left_[2][4] = {};  // the regions' centres
     double sole_half_along_[4] = {}, sole_half_across_[4] = {};          // and half-spreads
+    // Reciprocals of the config's constants the gait model divides by per particle.
+    struct Inverses {
+        double stance_sigma = 0, angle_sigma = 0, limit_var = 0, toe_out_sigma = 0, stance_roughen_time = 0;
+    } inv_;
 };
 
 }  // namespace niw::track
