@@ -156,6 +156,8 @@ SirTracker::SirTracker(const floor::Geometry& g, const SirConfig& c, const Initi
     if (uses_aux()) {
         aux_.setZero(kAuxRows, n);
         aux_scratch_.setZero(kAuxRows, n);
+        group_.assign(static_cast<std::size_t>(n), 0);
+        group_scratch_.assign(static_cast<std::size_t>(n), 0);
         correction_.setZero(n);
         tile_obs_.setZero(5, g.tiles());
         tile_prev_f_.setZero(g.tiles());
@@ -178,7 +180,7 @@ void SirTracker::reset()
     restarted_ = false;
     empty_s_ = 0.0;
     last_t_ = 0.0;
-    if (uses_aux()) aux_.setZero(), correction_.setZero();
+    if (uses_aux()) aux_.setZero(), correction_.setZero(), std::fill(group_.begin(), group_.end(), 0);
     have_prev_tiles_ = false;
     gain_count_ = 0;
     body_seen_n_ = 0.0;
@@ -191,7 +193,7 @@ void SirTracker::initialise(std::span<const float> frame)
         initialise_gait(frame);
         return;
     }
-    if (uses_aux()) aux_.setZero();
+    if (uses_aux()) aux_.setZero(), std::fill(group_.begin(), group_.end(), 0);
     double mx = init_.x_m, my = init_.y_m;
     if (init_.from_first_frame) {
         double f = 0.0, sx = 0.0, sy = 0.0;
@@ -441,11 +443,11 @@ void SirTracker::resample()
         }
         scratch_.col(p) = x_.col(k);
         beta_scratch_[static_cast<std::size_t>(p)] = beta_[static_cast<std::size_t>(k)];
-        if (aux_.size()) aux_scratch_.col(p) = aux_.col(k);
+        if (aux_.size()) aux_scratch_.col(p) = aux_.col(k), group_scratch_[static_cast<std::size_t>(p)] = group_[static_cast<std::size_t>(k)];
     }
     x_.swap(scratch_);
     beta_.swap(beta_scratch_);
-    if (aux_.size()) aux_.swap(aux_scratch_);
+    if (aux_.size()) aux_.swap(aux_scratch_), group_.swap(group_scratch_);
 }
 
 void SirTracker::resample_systematic()
@@ -460,11 +462,11 @@ void SirTracker::resample_systematic()
         while (k < n - 1 && cumulative_(k) <= target) ++k;
         scratch_.col(p) = x_.col(k);
         beta_scratch_[static_cast<std::size_t>(p)] = beta_[static_cast<std::size_t>(k)];
-        if (aux_.size()) aux_scratch_.col(p) = aux_.col(k);
+        if (aux_.size()) aux_scratch_.col(p) = aux_.col(k), group_scratch_[static_cast<std::size_t>(p)] = group_[static_cast<std::size_t>(k)];
     }
     x_.swap(scratch_);
     beta_.swap(beta_scratch_);
-    if (aux_.size()) aux_.swap(aux_scratch_);
+    if (aux_.size()) aux_.swap(aux_scratch_), group_.swap(group_scratch_);
     w_.setConstant(config_.log_weights ? 0.0 : 1.0);
 }
 
@@ -574,7 +576,7 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
     }
     if (config_.tile_likelihood) best_s = similarity(best, body_n);
     if (config_.gait_model && config_.mean_estimate && std::isfinite(best_w)) {
-        estimate_gait();
+        estimate_gait(best);
     } else if (config_.mean_estimate && std::isfinite(best_w) && (config_.log_weights || best_w > 0.0)) {
         // The weighted mean of the cloud per foot (headings: circular), contact by weight.
         double sw = 0.0, acc[2][5] = {};

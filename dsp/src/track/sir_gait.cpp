@@ -655,44 +655,45 @@ void SirTracker::resample_grouped()
     double mass[2] = {0.0, 0.0};
     int count[2] = {0, 0};
     for (int p = 0; p < n; ++p) {
-        const int g = aux_(kAuxGroup, p) > 0.5 ? 1 : 0;
+        const int g = group_[static_cast<std::size_t>(p)];
         mass[g] += expw_(p);  // exp(w_(p)): w_ is normalised to its largest
         ++count[g];
     }
     const double total = mass[0] + mass[1];
     const bool alive[2] = {count[0] > 0 && mass[0] > config_.group_drop * total, count[1] > 0 && mass[1] > config_.group_drop * total};
     const int quota[2] = {alive[0] ? (alive[1] ? n / 2 : n) : 0, alive[1] ? (alive[0] ? n - n / 2 : n) : 0};
-    int out = 0;
-    for (int g = 0; g < 2; ++g) {
-        if (quota[g] == 0) continue;
-        const double step = mass[g] / quota[g];
-        double target = unif() * step, acc = 0.0;
-        int made = 0, last = -1;
-        for (int p = 0; p < n && made < quota[g]; ++p) {
-            if ((aux_(kAuxGroup, p) > 0.5 ? 1 : 0) != g) continue;
-            last = p;
-            acc += expw_(p);
-            while (made < quota[g] && target < acc) {
-                scratch_.col(out) = x_.col(p);
-                beta_scratch_[static_cast<std::size_t>(out)] = beta_[static_cast<std::size_t>(p)];
-                aux_scratch_.col(out) = aux_.col(p);
-                ++out, ++made;
-                target += step;
-            }
-        }
-        for (; made < quota[g]; ++made, ++out) {  // (rounding)
-            scratch_.col(out) = x_.col(last);
-            beta_scratch_[static_cast<std::size_t>(out)] = beta_[static_cast<std::size_t>(last)];
-            aux_scratch_.col(out) = aux_.col(last);
+    // Both groups in one pass: group 0's copies from column 0 on, group 1's after them.
+    double step[2] = {0.0, 0.0}, target[2] = {0.0, 0.0}, acc[2] = {0.0, 0.0};
+    int out[2] = {0, quota[0]}, made[2] = {0, 0}, last[2] = {-1, -1};
+    for (int g = 0; g < 2; ++g)
+        if (quota[g] > 0) step[g] = mass[g] / quota[g], target[g] = unif() * step[g];
+    const auto copy = [&](int to, int from) {
+        scratch_.col(to) = x_.col(from);
+        beta_scratch_[static_cast<std::size_t>(to)] = beta_[static_cast<std::size_t>(from)];
+        aux_scratch_.col(to) = aux_.col(from);
+        group_scratch_[static_cast<std::size_t>(to)] = group_[static_cast<std::size_t>(from)];
+    };
+    for (int p = 0; p < n && (made[0] < quota[0] || made[1] < quota[1]); ++p) {
+        const int g = group_[static_cast<std::size_t>(p)];
+        if (made[g] >= quota[g]) continue;
+        last[g] = p;
+        acc[g] += expw_(p);
+        while (made[g] < quota[g] && target[g] < acc[g]) {
+            copy(out[g]++, p);
+            ++made[g];
+            target[g] += step[g];
         }
     }
+    for (int g = 0; g < 2; ++g)
+        for (; made[g] < quota[g]; ++made[g]) copy(out[g]++, last[g]);  // (rounding)
     x_.swap(scratch_);
     beta_.swap(beta_scratch_);
     aux_.swap(aux_scratch_);
+    group_.swap(group_scratch_);
     const double top = std::max(alive[0] ? mass[0] / quota[0] : 0.0, alive[1] ? mass[1] / quota[1] : 0.0);
     double lw[2];
     for (int g = 0; g < 2; ++g) lw[g] = quota[g] > 0 ? std::log(mass[g] / quota[g] / top) : 0.0;
-    for (int p = 0; p < n; ++p) w_(p) = lw[aux_(kAuxGroup, p) > 0.5 ? 1 : 0];
+    for (int p = 0; p < n; ++p) w_(p) = lw[group_[static_cast<std::size_t>(p)]];
 }
 
 void SirTracker::propagate_gait(double dt)
@@ -917,7 +918,7 @@ void SirTracker::initialise_gait(std::span<const float> frame)
         double copx, copy;
         draw_cop(copx, copy);
         set_walker_heading(p, psi);
-        aux_(kAuxGroup, p) = first;
+        group_[static_cast<std::size_t>(p)] = static_cast<std::uint8_t>(first);
         const double th1 = psi + side * config_.toe_out_rad;
         // A foot landed up to 0.6 of a stance ago (its heel may have landed off the floor),
         // or a standing one; its centre of pressure from its midpoint.
@@ -963,60 +964,59 @@ void SirTracker::initialise_gait(std::span<const float> frame)
     }
 }
 
-void SirTracker::estimate_gait()
+void SirTracker::estimate_gait(int best)
 {
     // The particles whose labels agree with the best one's (its left foot nearer their left
     // than their right), and those that see the feet the other way round: the estimate is
-    // the weighted mean of the heavier group, its labels as that group has them.
-    int best = 0;
-    for (int p = 1; p < config_.particles; ++p)
-        if (w_(p) > w_(best)) best = p;
+    // the weighted mean of the heavier group, its labels as that group has them. With label
+    // groups: the heavier label group's (both groups' sums in one pass).
     const auto agrees = [&](int p) {
         const auto d = [&](int a, int b) { return std::hypot(x_(a, p) - x_(b, best), x_(a + 1, p) - x_(b + 1, best)); };
         return d(0, 0) + d(kFootRows, kFootRows) <= d(0, kFootRows) + d(kFootRows, 0);
     };
-    double same = 0.0, other = 0.0;
-    bool want = true;
+    double mass[2] = {0.0, 0.0}, acc[2][2][5] = {};
+    const auto add = [&](int g, int p) {
+        const double v = expw_(p);
+        mass[g] += v;
+        for (int foot = 0; foot < 2; ++foot) {
+            const int o = foot * kFootRows;
+            double* a = acc[g][foot];
+            a[0] += v * x_(o + 0, p);
+            a[1] += v * x_(o + 1, p);
+            if ((beta_[static_cast<std::size_t>(p)] >> foot) & 1u) {
+                a[2] += v * aux_(foot * kAuxFoot + kCos, p);
+                a[3] += v * aux_(foot * kAuxFoot + kSin, p);
+                if (on_floor(p, foot)) a[4] += v;
+            } else {  // (a foot in the air keeps no cosine and sine of its heading)
+                double sn, cs;
+                sin_cos(x_(o + 2, p), sn, cs);
+                a[2] += v * cs;
+                a[3] += v * sn;
+            }
+        }
+    };
     int group = 0;
     if (config_.label_groups) {
+        for (int p = 0; p < config_.particles; ++p) add(group_[static_cast<std::size_t>(p)], p);
         // The group reported last time keeps the estimate until the other weighs 4 times
         // as much (the labels do not flicker while the two readings are close).
-        double mass[2] = {0.0, 0.0};
-        for (int p = 0; p < config_.particles; ++p) mass[aux_(kAuxGroup, p) > 0.5 ? 1 : 0] += expw_(p);
         group = shown_group_ >= 0 ? shown_group_ : (mass[1] > mass[0] ? 1 : 0);
         if (mass[1 - group] > 4.0 * mass[group] || mass[group] == 0.0) group = 1 - group;
         shown_group_ = group;
     } else {
+        double same = 0.0, other = 0.0;
         for (int p = 0; p < config_.particles; ++p) (agrees(p) ? same : other) += expw_(p);
-        want = same >= other;
+        const bool want = same >= other;
+        for (int p = 0; p < config_.particles; ++p)
+            if (agrees(p) == want) add(0, p);
     }
-    double sw = 0.0, acc[2][5] = {};
-    for (int p = 0; p < config_.particles; ++p) {
-        if (config_.label_groups ? (aux_(kAuxGroup, p) > 0.5 ? 1 : 0) != group : agrees(p) != want) continue;
-        const double v = expw_(p);
-        sw += v;
-        for (int foot = 0; foot < 2; ++foot) {
-            const int o = foot * kFootRows;
-            acc[foot][0] += v * x_(o + 0, p);
-            acc[foot][1] += v * x_(o + 1, p);
-            if ((beta_[static_cast<std::size_t>(p)] >> foot) & 1u) {
-                acc[foot][2] += v * aux_(foot * kAuxFoot + kCos, p);
-                acc[foot][3] += v * aux_(foot * kAuxFoot + kSin, p);
-            } else {  // (a foot in the air keeps no cosine and sine of its heading)
-                double sn, cs;
-                sin_cos(x_(o + 2, p), sn, cs);
-                acc[foot][2] += v * cs;
-                acc[foot][3] += v * sn;
-            }
-            if ((beta_[static_cast<std::size_t>(p)] >> foot) & 1u && on_floor(p, foot)) acc[foot][4] += v;
-        }
-    }
+    const double sw = mass[group];
     for (int foot = 0; foot < 2; ++foot) {
         FootEstimate& e = estimate_.feet[static_cast<std::size_t>(foot)];
-        e.x_m = acc[foot][0] / sw;
-        e.y_m = acc[foot][1] / sw;
-        e.theta_rad = std::atan2(acc[foot][3], acc[foot][2]);
-        e.contact = acc[foot][4] > 0.5 * sw;
+        e.x_m = acc[group][foot][0] / sw;
+        e.y_m = acc[group][foot][1] / sw;
+        e.theta_rad = std::atan2(acc[group][foot][3], acc[group][foot][2]);
+        e.contact = acc[group][foot][4] > 0.5 * sw;
     }
 }
 

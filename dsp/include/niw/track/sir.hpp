@@ -335,7 +335,7 @@ private:
     void prepare_tiles(std::span<const float> frame);
     int sole_points(int particle, int foot, double* px, double* py, double* pw) const;
     double tile_log_likelihood(int particle);
-    void estimate_gait();  // (from expw_)
+    void estimate_gait(int best);  // (from expw_; best: the heaviest particle)
     bool on_floor(int particle, int foot) const;
     void prepare_constants();
 
@@ -436,11 +436,12 @@ private:
     // duration, the load solved for it, the landing's kind (0 step, 1 turn), the stance's
     // duration, how long the filter has seen the stance, and the cosine and sine of the
     // foot's heading (x_ row o + 2, kept with it by set_heading); per particle the walker's
-    // heading at the last step and its cosine and sine (set_walker_heading), and its label
-    // group.
-    static constexpr int kAuxFoot = 14, kAuxHeading = 2 * kAuxFoot, kAuxGroup = kAuxHeading + 3, kAuxRows = kAuxGroup + 1;
+    // heading at the last step and its cosine and sine (set_walker_heading); and apart, its
+    // label group (0 or 1, group_).
+    static constexpr int kAuxFoot = 14, kAuxHeading = 2 * kAuxFoot, kAuxRows = kAuxHeading + 3;
     void set_walker_heading(int particle, double psi);
     Eigen::MatrixXd aux_, aux_scratch_;
+    std::vector<std::uint8_t> group_, group_scratch_;
     // Per tile, with tile_likelihood: net force, moments about its centre, and the inverse
     // variances of force and moments; the last frame's forces; the tiles that gained load.
     Eigen::Matrix<double, 5, Eigen::Dynamic> tile_obs_;
