@@ -17,7 +17,7 @@ namespace {
 constexpr int kFootRows = 9;  // as in sir.cpp
 // (kCos and kSin: of the heading of a foot in contact, kept by set_heading; a foot in the
 // air has its heading only, the swing's path sets it every step)
-enum AuxRow { kTau = 0, kStartX, kStartY, kStartTh, kLandX, kLandY, kLandTh, kSwingDur, kLoad, kKind, kStanceDur, kSeen, kCos, kSin };
+enum AuxRow { kTau = 0, kStartX, kStartY, kStartTh, kLandX, kLandY, kLandTh, kSwingDur, kStanceDur, kSeen, kCos, kSin };
 constexpr double kStanding = 1e9;
 constexpr int kMaxGains = 64;  // gaining tiles considered by the landing proposal  // the stance duration of a standing foot
 constexpr double kPi = std::numbers::pi;
@@ -510,8 +510,6 @@ double SirTracker::tile_log_likelihood(int p)
     } else if (frac[1] > 0.0) {
         a1 = std::clamp(g1 / H11, lo1, hi);
     }
-    aux_(kLoad, p) = a0;
-    aux_(kAuxFoot + kLoad, p) = a1;
     return -0.5 * (Q(a0, a1) + lam[0] * mu[0] * mu[0] + lam[1] * mu[1] * mu[1]);
 }
 
@@ -584,7 +582,6 @@ void SirTracker::draw_landing(int p, int foot)
     aux_(a + kLandX, p) = x_(ob + 0, p) + along * c - across * s;
     aux_(a + kLandY, p) = x_(ob + 1, p) + along * s + across * c;
     aux_(a + kLandTh, p) = th;
-    aux_(a + kKind, p) = turn ? 1.0 : 0.0;
 }
 
 double SirTracker::landing_density(int p, int foot, double x, double y) const

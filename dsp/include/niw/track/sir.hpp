@@ -433,12 +433,11 @@ private:
     bool empty_floor_ = false; // this frame carries less than start_force_n (exit_step)
     // Per particle (columns), with uses_aux(): per foot (rows o = foot * kAuxFoot) the time
     // in its phase, the swing's start pose (o + 1..3) and landing (o + 4..6), the swing's
-    // duration, the load solved for it, the landing's kind (0 step, 1 turn), the stance's
-    // duration, how long the filter has seen the stance, and the cosine and sine of the
-    // foot's heading (x_ row o + 2, kept with it by set_heading); per particle the walker's
-    // heading at the last step and its cosine and sine (set_walker_heading); and apart, its
-    // label group (0 or 1, group_).
-    static constexpr int kAuxFoot = 14, kAuxHeading = 2 * kAuxFoot, kAuxRows = kAuxHeading + 3;
+    // duration, the stance's duration, how long the filter has seen the stance, and the
+    // cosine and sine of the foot's heading (x_ row o + 2, kept with it by set_heading while
+    // the foot is in contact); per particle the walker's heading at the last step and its
+    // cosine and sine (set_walker_heading); and apart, its label group (0 or 1, group_).
+    static constexpr int kAuxFoot = 12, kAuxHeading = 2 * kAuxFoot, kAuxRows = kAuxHeading + 3;
     void set_walker_heading(int particle, double psi);
     Eigen::MatrixXd aux_, aux_scratch_;
     std::vector<std::uint8_t> group_, group_scratch_;
