@@ -16,8 +16,9 @@ constexpr int kFootRows = 9;
 
 double wrap_angle(double a)
 {
-    a = std::remainder(a, 2.0 * std::numbers::pi);
-    return a;
+    // (std::remainder returns a itself on [-pi, pi]: the quotient rounds to 0, half to even)
+    if (a >= -std::numbers::pi && a <= std::numbers::pi) return a;
+    return std::remainder(a, 2.0 * std::numbers::pi);
 }
 
 // The walker's heading: the circular mean of the two feet's headings.
@@ -134,8 +135,9 @@ const char* describe(FrameStatus s)
 }
 
 SirTracker::SirTracker(const floor::Geometry& g, const SirConfig& c, const InitialPose& init)
-    : g_(g), config_(c), init_(init), rng_(c.seed)
+    : g_(g), config_(c), init_(init)
 {
+    rng_.seed(c.seed);
     fast_.seed(c.seed);
     if (!g.valid()) throw std::invalid_argument("SirTracker: invalid floor geometry");
     if (const char* why = validate(c)) throw std::invalid_argument(std::string("SirTracker: ") + why);
@@ -145,6 +147,7 @@ SirTracker::SirTracker(const floor::Geometry& g, const SirConfig& c, const Initi
     beta_.assign(static_cast<std::size_t>(n), 0);
     beta_scratch_.assign(static_cast<std::size_t>(n), 0);
     w_.setZero(n);
+    expw_.setZero(n);
     cumulative_.setZero(n);
     z_.setZero(m);
     zero_term_.setZero(m);
@@ -153,6 +156,8 @@ SirTracker::SirTracker(const floor::Geometry& g, const SirConfig& c, const Initi
     if (uses_aux()) {
         aux_.setZero(kAuxRows, n);
         aux_scratch_.setZero(kAuxRows, n);
+        group_.assign(static_cast<std::size_t>(n), 0);
+        group_scratch_.assign(static_cast<std::size_t>(n), 0);
         correction_.setZero(n);
         tile_obs_.setZero(5, g.tiles());
         tile_prev_f_.setZero(g.tiles());
@@ -160,14 +165,13 @@ SirTracker::SirTracker(const floor::Geometry& g, const SirConfig& c, const Initi
         gain_x_.setZero(g.tiles());
         gain_y_.setZero(g.tiles());
         gain_tiles_.assign(static_cast<std::size_t>(g.tiles()), 0);
+        prepare_constants();
     }
 }
 
 void SirTracker::reset()
 {
     rng_.seed(config_.seed);
-    normal_.reset();
-    uniform_.reset();
     fast_.seed(config_.seed);
     x_.setZero();
     std::fill(beta_.begin(), beta_.end(), 0);
@@ -176,7 +180,7 @@ void SirTracker::reset()
     restarted_ = false;
     empty_s_ = 0.0;
     last_t_ = 0.0;
-    if (uses_aux()) aux_.setZero(), correction_.setZero();
+    if (uses_aux()) aux_.setZero(), correction_.setZero(), std::fill(group_.begin(), group_.end(), 0);
     have_prev_tiles_ = false;
     gain_count_ = 0;
     body_seen_n_ = 0.0;
@@ -189,7 +193,7 @@ void SirTracker::initialise(std::span<const float> frame)
         initialise_gait(frame);
         return;
     }
-    if (uses_aux()) aux_.setZero();
+    if (uses_aux()) aux_.setZero(), std::fill(group_.begin(), group_.end(), 0);
     double mx = init_.x_m, my = init_.y_m;
     if (init_.from_first_frame) {
         double f = 0.0, sx = 0.0, sy = 0.0;
@@ -211,54 +215,33 @@ void SirTracker::initialise(std::span<const float> frame)
         for (int foot = 0; foot < 2; ++foot) {
             const int o = foot * kFootRows;
             const double side = foot == 0 ? 1.0 : -1.0;
-            x_(o + 0, p) = mx + side * lx + config_.initial_sigma_m * normal_(rng_);
-            x_(o + 1, p) = my + side * ly + config_.initial_sigma_m * normal_(rng_);
-            x_(o + 2, p) = th + config_.initial_sigma_rad * normal_(rng_);
+            x_(o + 0, p) = mx + side * lx + config_.initial_sigma_m * rng_.normal();
+            x_(o + 1, p) = my + side * ly + config_.initial_sigma_m * rng_.normal();
+            x_(o + 2, p) = th + config_.initial_sigma_rad * rng_.normal();
             for (int k = 3; k < kFootRows; ++k) x_(o + k, p) = 0.0;
         }
-        beta_[static_cast<std::size_t>(p)] = static_cast<std::uint8_t>(std::min(3.0, std::floor(4.0 * uniform_(rng_))));
+        beta_[static_cast<std::size_t>(p)] = static_cast<std::uint8_t>(std::min(3.0, std::floor(4.0 * rng_.uniform())));
     }
 }
 
 double SirTracker::log_prior(int p) const
 {
+    // (the gait model's: log_prior_gait, sir_gait.cpp)
     const double dx = x_(0, p) - x_(kFootRows + 0, p), dy = x_(1, p) - x_(kFootRows + 1, p);
     const double width = std::hypot(dx, dy);
-    double angle;
-    if (config_.gait_model) {  // (a quicker wrap, as in sir_gait.cpp)
-        const double v = x_(2, p) - x_(kFootRows + 2, p), pi = std::numbers::pi;
-        angle = std::abs(v >= -pi && v <= pi ? v : v - 2.0 * pi * std::nearbyint(v * (0.5 / pi)));
-    } else {
-        angle = std::abs(wrap_angle(x_(2, p) - x_(kFootRows + 2, p)));
-    }
+    const double angle = std::abs(wrap_angle(x_(2, p) - x_(kFootRows + 2, p)));
     const double zs = (width - config_.stance_mean_m) / config_.stance_sigma_m;
     const double za = (angle - config_.angle_mean_rad) / config_.angle_sigma_rad;
     double q = zs * zs + za * za;
     if (config_.kinematic_limits) {
-        // (with the gait model the heading the walker took at the last step)
-        const double h = config_.gait_model ? aux_(kAuxHeading, p) : walker_heading(x_, p);
+        const double h = walker_heading(x_, p);
         const double lateral = -std::sin(h) * dx + std::cos(h) * dy;  // left's offset to the left of right
-        double out = std::max(0.0, width - config_.max_reach_m);
-        out = std::hypot(out, std::max(0.0, config_.min_width_m - lateral));
-        out = std::hypot(out, std::max(0.0, lateral - config_.max_width_m));
-        q += (out / config_.limit_sigma_m) * (out / config_.limit_sigma_m);
+        // (the squared distance outside the limits)
+        const double o1 = std::max(0.0, width - config_.max_reach_m), o2 = std::max(0.0, config_.min_width_m - lateral),
+                     o3 = std::max(0.0, lateral - config_.max_width_m);
+        q += (o1 * o1 + o2 * o2 + o3 * o3) / (config_.limit_sigma_m * config_.limit_sigma_m);
         const double close = std::max(0.0, config_.min_apart_m - width);  // the soles overlap
         q += (close / 0.01) * (close / 0.01);
-    }
-    if (config_.gait_model && config_.toe_out_sigma_rad > 0.0) {
-        const auto wrap = [](double v) {  // (quicker than std::remainder; v is near [-pi, pi])
-            constexpr double pi = std::numbers::pi;
-            return v >= -pi && v <= pi ? v : v - 2.0 * pi * std::nearbyint(v * (0.5 / pi));
-        };
-        // The foot put down last points along the walker's heading, turned out by
-        // toe_out_rad (the one before may still point the way the walker turned from).
-        const std::uint8_t beta = beta_[static_cast<std::size_t>(p)];
-        const int last = beta == 3 ? (aux_(0, p) <= aux_(kAuxFoot, p) ? 0 : 1) : (beta & 1u ? 0 : 1);
-        for (int foot = 0; foot < 2; ++foot) {
-            if (!(beta & (1u << foot)) || foot != last) continue;
-            const double d = wrap(x_(foot * kFootRows + 2, p) - aux_(kAuxHeading, p) - (foot ? -1.0 : 1.0) * config_.toe_out_rad);
-            q += (d / config_.toe_out_sigma_rad) * (d / config_.toe_out_sigma_rad);
-        }
     }
     return -0.5 * q;
 }
@@ -385,7 +368,7 @@ void SirTracker::propagate(double dt)
         const double heading = config_.gait_swing ? walker_heading(x_, p) : 0.0;
         // Figure 3.5: no change with probability delta, else one foot's contact flips.
         std::uint8_t& beta = beta_[static_cast<std::size_t>(p)];
-        const double u = uniform_(rng_);
+        const double u = rng_.uniform();
         const std::uint8_t was = beta;
         if (u >= stay) beta ^= u < stay + (1.0 - stay) / 2.0 ? 1u : 2u;
         if (uses_aux())  // the time in each foot's contact state (for the rolling sole)
@@ -413,12 +396,12 @@ void SirTracker::propagate(double dt)
                                              wrap_angle(heading - pose(2)) / config_.swing_time_s);
                 vel_prev = vel;
                 vel = a * vel + (1.0 - a) * wanted;
-                pose(0) += vel(0) * dt + config_.swing_sigma_m * normal_(rng_);
-                pose(1) += vel(1) * dt + config_.swing_sigma_m * normal_(rng_);
-                pose(2) += vel(2) * dt + config_.noise_sigma_rad * normal_(rng_);
+                pose(0) += vel(0) * dt + config_.swing_sigma_m * rng_.normal();
+                pose(1) += vel(1) * dt + config_.swing_sigma_m * rng_.normal();
+                pose(2) += vel(2) * dt + config_.noise_sigma_rad * rng_.normal();
             } else {
-                const Eigen::Vector3d eta(config_.noise_sigma_m * normal_(rng_), config_.noise_sigma_m * normal_(rng_),
-                                          config_.noise_sigma_rad * normal_(rng_));
+                const Eigen::Vector3d eta(config_.noise_sigma_m * rng_.normal(), config_.noise_sigma_m * rng_.normal(),
+                                          config_.noise_sigma_rad * rng_.normal());
                 Eigen::Vector3d step = vel * dt + eta;
                 const double th = pose(2), c = std::cos(th), sn = std::sin(th);
                 if (config_.literal_gamma) {
@@ -435,9 +418,9 @@ void SirTracker::propagate(double dt)
                 vel = next;
             }
             // Roughening (3.5) on the configuration of both feet.
-            pose(0) += config_.roughen_sigma_m * normal_(rng_);
-            pose(1) += config_.roughen_sigma_m * normal_(rng_);
-            pose(2) += config_.roughen_sigma_rad * normal_(rng_);
+            pose(0) += config_.roughen_sigma_m * rng_.normal();
+            pose(1) += config_.roughen_sigma_m * rng_.normal();
+            pose(2) += config_.roughen_sigma_rad * rng_.normal();
         }
     }
 }
@@ -452,19 +435,19 @@ void SirTracker::resample()
     for (int p = 0; p < n; ++p) {
         int k;
         if (degenerate) {
-            k = std::min(n - 1, static_cast<int>(uniform_(rng_) * n));
+            k = std::min(n - 1, static_cast<int>(rng_.uniform() * n));
         } else {
-            const double target = uniform_(rng_) * total;
+            const double target = rng_.uniform() * total;
             k = static_cast<int>(std::upper_bound(cumulative_.data(), cumulative_.data() + n, target) - cumulative_.data());
             k = std::min(k, n - 1);
         }
         scratch_.col(p) = x_.col(k);
         beta_scratch_[static_cast<std::size_t>(p)] = beta_[static_cast<std::size_t>(k)];
-        if (aux_.size()) aux_scratch_.col(p) = aux_.col(k);
+        if (aux_.size()) aux_scratch_.col(p) = aux_.col(k), group_scratch_[static_cast<std::size_t>(p)] = group_[static_cast<std::size_t>(k)];
     }
     x_.swap(scratch_);
     beta_.swap(beta_scratch_);
-    if (aux_.size()) aux_.swap(aux_scratch_);
+    if (aux_.size()) aux_.swap(aux_scratch_), group_.swap(group_scratch_);
 }
 
 void SirTracker::resample_systematic()
@@ -473,17 +456,17 @@ void SirTracker::resample_systematic()
     const int n = config_.particles;
     const double total = cumulative_(n - 1);
     const double step = total / n;
-    double target = uniform_(rng_) * step;
+    double target = rng_.uniform() * step;
     int k = 0;
     for (int p = 0; p < n; ++p, target += step) {
         while (k < n - 1 && cumulative_(k) <= target) ++k;
         scratch_.col(p) = x_.col(k);
         beta_scratch_[static_cast<std::size_t>(p)] = beta_[static_cast<std::size_t>(k)];
-        if (aux_.size()) aux_scratch_.col(p) = aux_.col(k);
+        if (aux_.size()) aux_scratch_.col(p) = aux_.col(k), group_scratch_[static_cast<std::size_t>(p)] = group_[static_cast<std::size_t>(k)];
     }
     x_.swap(scratch_);
     beta_.swap(beta_scratch_);
-    if (aux_.size()) aux_.swap(aux_scratch_);
+    if (aux_.size()) aux_.swap(aux_scratch_), group_.swap(group_scratch_);
     w_.setConstant(config_.log_weights ? 0.0 : 1.0);
 }
 
@@ -564,7 +547,7 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
             // The tile likelihood is a logarithm already (S of the MAP particle below).
             const double l = tile_log_likelihood(p);
             if (config_.log_weights)
-                w_(p) = (keep ? w_(p) : 0.0) + correction_(p) + log_prior(p) + power * l;
+                w_(p) = (keep ? w_(p) : 0.0) + correction_(p) + (config_.gait_model ? log_prior_gait(p) : log_prior(p)) + power * l;
             else
                 w_(p) = (keep ? w_(p) : 1.0) * prior(p) * std::exp(power * l);
             if (w_(p) > best_w) best_w = w_(p), best = p;
@@ -572,12 +555,17 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
         }
         const double s = similarity(p, body_n);
         if (config_.log_weights)
-            w_(p) = (keep ? w_(p) : 0.0) + (uses_aux() ? correction_(p) : 0.0) + log_prior(p) +
+            w_(p) = (keep ? w_(p) : 0.0) + (uses_aux() ? correction_(p) : 0.0) + (config_.gait_model ? log_prior_gait(p) : log_prior(p)) +
                    config_.likelihood_power * std::log(std::max(s, std::numeric_limits<double>::min()));
         else
             w_(p) = (keep ? w_(p) : 1.0) * prior(p) * (config_.likelihood_power == 1.0 ? s : std::pow(s, config_.likelihood_power));  // 3.2
         if (w_(p) > best_w) best_w = w_(p), best = p, best_s = s;
     }
+    // With log weights, each particle's weight relative to the largest, once (the estimate,
+    // the effective sample size and the resampling use it).
+    const bool usable = std::isfinite(best_w) && (config_.log_weights || best_w > 0.0);
+    if (config_.log_weights)
+        for (int p = 0; p < config_.particles; ++p) expw_(p) = usable ? std::exp(w_(p) - best_w) : 1.0;
     for (int foot = 0; foot < 2; ++foot) {
         FootEstimate& e = estimate_.feet[static_cast<std::size_t>(foot)];
         const int o = foot * kFootRows;
@@ -588,12 +576,12 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
     }
     if (config_.tile_likelihood) best_s = similarity(best, body_n);
     if (config_.gait_model && config_.mean_estimate && std::isfinite(best_w)) {
-        estimate_gait(best_w);
+        estimate_gait(best);
     } else if (config_.mean_estimate && std::isfinite(best_w) && (config_.log_weights || best_w > 0.0)) {
         // The weighted mean of the cloud per foot (headings: circular), contact by weight.
         double sw = 0.0, acc[2][5] = {};
         for (int p = 0; p < config_.particles; ++p) {
-            const double v = config_.log_weights ? std::exp(w_(p) - best_w) : w_(p) / best_w;
+            const double v = config_.log_weights ? expw_(p) : w_(p) / best_w;
             sw += v;
             for (int foot = 0; foot < 2; ++foot) {
                 const int o = foot * kFootRows;
@@ -623,10 +611,9 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
     // sample size is low, or the seed's way every frame).
     const int n = config_.particles;
     double sum = 0.0, squares = 0.0;
-    const bool usable = std::isfinite(best_w) && (config_.log_weights || best_w > 0.0);
     for (int p = 0; p < n; ++p) {
         double v = 1.0;
-        if (usable) v = config_.log_weights ? std::exp(w_(p) - best_w) : w_(p) / best_w;
+        if (usable) v = config_.log_weights ? expw_(p) : w_(p) / best_w;
         if (config_.log_weights) w_(p) = usable ? w_(p) - best_w : 0.0;
         else w_(p) = v;
         sum += v;
@@ -634,7 +621,7 @@ FrameStatus SirTracker::update(double t_s, std::span<const float> frame)
         cumulative_(p) = sum;
     }
     if (!keep) {
-        for (int p = 0; p < n; ++p) w_(p) = config_.log_weights ? std::exp(w_(p)) : w_(p);
+        for (int p = 0; p < n; ++p) w_(p) = config_.log_weights ? expw_(p) : w_(p);
         resample();
     } else if (sum * sum < config_.ess_fraction * n * squares) {
         if (config_.gait_model && config_.label_groups) resample_grouped();

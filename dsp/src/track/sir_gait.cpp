@@ -15,7 +15,9 @@ namespace niw::track {
 namespace {
 
 constexpr int kFootRows = 9;  // as in sir.cpp
-enum AuxRow { kTau = 0, kStartX, kStartY, kStartTh, kLandX, kLandY, kLandTh, kSwingDur, kLoad, kKind, kStanceDur, kSeen, kCos, kSin };
+// (kCos and kSin: of the heading of a foot in contact, kept by set_heading; a foot in the
+// air has its heading only, the swing's path sets it every step)
+enum AuxRow { kTau = 0, kStartX, kStartY, kStartTh, kLandX, kLandY, kLandTh, kSwingDur, kStanceDur, kSeen, kCos, kSin };
 constexpr double kStanding = 1e9;
 constexpr int kMaxGains = 64;  // gaining tiles considered by the landing proposal  // the stance duration of a standing foot
 constexpr double kPi = std::numbers::pi;
@@ -25,6 +27,29 @@ double wrap(double a)
 {
     if (a >= -kPi && a <= kPi) return a;
     return a - 2.0 * kPi * std::nearbyint(a * (0.5 / kPi));
+}
+
+// sin and cos of a heading a (a few pi at most; the reduction holds to |a| ~1e6): a reduced
+// by the nearest multiple k of pi/2 (pi/2 in two parts, the first with 33 bits: k pi/2
+// exact), then their Taylor series to the 15th and 16th power on [-pi/4, pi/4] (truncation
+// below 1e-16), swapped by the quadrant: within 2.3e-16 of std::sin and std::cos (measured
+// on 2e7 angles in [-25, 25] and at the quadrants' edges), with no call into libm.
+void sin_cos(double a, double& s, double& c)
+{
+    constexpr double kPio2Hi = 1.57079632673412561417, kPio2Lo = 6.07710050650619224932e-11;
+    const long k = static_cast<long>(a * (2.0 / kPi) + (a >= 0.0 ? 0.5 : -0.5));
+    const double r = (a - static_cast<double>(k) * kPio2Hi) - static_cast<double>(k) * kPio2Lo;
+    const double r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+    // (the polynomials in r2 by Estrin's scheme: pairs, then pairs of pairs)
+    const double ps = (-1.0 / 6 + r2 * (1.0 / 120)) + r4 * (-1.0 / 5040 + r2 * (1.0 / 362880)) +
+                      r8 * ((-1.0 / 39916800 + r2 * (1.0 / 6227020800.0)) + r4 * (-1.0 / 1307674368000.0));
+    const double pc = (-0.5 + r2 * (1.0 / 24)) + r4 * (-1.0 / 720 + r2 * (1.0 / 40320)) +
+                      r8 * ((-1.0 / 3628800 + r2 * (1.0 / 479001600.0)) + r4 * (-1.0 / 87178291200.0 + r2 * (1.0 / 20922789888000.0)));
+    const double sr = r + r * r2 * ps, cr = 1.0 + r2 * pc;
+    const bool odd = k & 1;
+    const double a0 = odd ? cr : sr, b0 = odd ? sr : cr;
+    s = k & 2 ? -a0 : a0;
+    c = (k + 1) & 2 ? -b0 : b0;
 }
 
 double smoothstep(double a, double b, double x)
@@ -82,14 +107,15 @@ struct RollTable {
             for (int r = 0; r < 4; ++r) e[static_cast<std::size_t>(r)] = w[r], e[4] += w[r] * kRegions[r].along, e[5] += w[r] * kRegions[r].lateral;
         }
     }
-    void at(double s, double* out) const
+    // out[k] for k in [k0, k1): the regions' weights 0-3, the centre of pressure 4-5
+    void at(double s, double* out, int k0 = 0, int k1 = 6) const
     {
-        const double x = std::clamp(s, 0.0, 1.3) / 1.3 * kSteps;
+        const double x = std::clamp(s, 0.0, 1.3) * (kSteps / 1.3);
         const int i = std::min(kSteps - 1, static_cast<int>(x));
         const double f = x - i;
         const auto& a = v[static_cast<std::size_t>(i)];
         const auto& b = v[static_cast<std::size_t>(i) + 1];
-        for (int k = 0; k < 6; ++k) out[k] = a[static_cast<std::size_t>(k)] + f * (b[static_cast<std::size_t>(k)] - a[static_cast<std::size_t>(k)]);
+        for (int k = k0; k < k1; ++k) out[k] = a[static_cast<std::size_t>(k)] + f * (b[static_cast<std::size_t>(k)] - a[static_cast<std::size_t>(k)]);
     }
 };
 const RollTable& roll_table()
@@ -103,7 +129,7 @@ const RollTable& roll_table()
 void cop_offset(double s, double length, double width, double& along, double& lateral)
 {
     double e[6];
-    roll_table().at(s, e);
+    roll_table().at(s, e, 4, 6);
     along = e[4] * length;
     lateral = e[5] * width;
 }
@@ -117,6 +143,29 @@ double gait_force(double s)
     return a * (std::sin(kPi * s) + a3 * std::sin(3.0 * kPi * s));
 }
 
+// gait_force tabulated over [0, 1] (linear interpolation: within 1e-5 body weights).
+struct GaitForceTable {
+    static constexpr int kSteps = 1024;
+    std::array<double, kSteps + 2> v{};
+    GaitForceTable()
+    {
+        for (int i = 0; i <= kSteps; ++i) v[static_cast<std::size_t>(i)] = gait_force(static_cast<double>(i) / kSteps);
+        v[kSteps + 1] = v[kSteps];
+    }
+    double at(double s) const  // s in [0, 1]
+    {
+        const double x = s * kSteps;
+        const int i = static_cast<int>(x);
+        const double f = x - i;
+        return v[static_cast<std::size_t>(i)] + f * (v[static_cast<std::size_t>(i) + 1] - v[static_cast<std::size_t>(i)]);
+    }
+};
+const GaitForceTable& gait_force_table()
+{
+    static const GaitForceTable t;
+    return t;
+}
+
 double gauss2(double dx, double dy, double sx, double sy)
 {
     const double a = dx / sx, b = dy / sy;
@@ -125,53 +174,77 @@ double gauss2(double dx, double dy, double sx, double sy)
 
 }  // namespace
 
+namespace {
+
+// The ziggurat of the standard normal's density f(x) = exp(-x^2 / 2) in 256 layers of equal
+// area v: x_1 = r, x_{i+1} = f^-1(f(x_i) + v / x_i), x_256 = 0; x_0 = v / f(r) (the base
+// strip with the tail).
+struct Ziggurat {
+    static constexpr int kLayers = 256;
+    double x[kLayers + 1], f[kLayers + 1];
+    Ziggurat()
+    {
+        constexpr double r = 3.6541528853610088, v = 0.00492867323399;
+        const auto pdf = [](double t) { return std::exp(-0.5 * t * t); };
+        x[0] = v / pdf(r);
+        x[1] = r;
+        for (int i = 2; i < kLayers; ++i) x[i] = std::sqrt(-2.0 * std::log(v / x[i - 1] + pdf(x[i - 1])));
+        x[kLayers] = 0.0;
+        for (int i = 0; i <= kLayers; ++i) f[i] = pdf(x[i]);
+    }
+};
+const Ziggurat& ziggurat()
+{
+    static const Ziggurat z;
+    return z;
+}
+
+}  // namespace
+
 void SirTracker::FastRng::seed(std::uint64_t v)
 {
+    zx = ziggurat().x;
+    zf = ziggurat().f;
     for (auto& w : s) {  // splitmix64
         std::uint64_t z = (v += 0x9e3779b97f4a7c15ull);
         z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
         z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
         w = z ^ (z >> 31);
     }
-    have_spare = false;
 }
 
-std::uint64_t SirTracker::FastRng::next()
+double SirTracker::FastRng::normal_edge(int i, double x)
 {
-    const auto rotl = [](std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); };
-    const std::uint64_t out = rotl(s[1] * 5, 7) * 9, t = s[1] << 17;
-    s[2] ^= s[0];
-    s[3] ^= s[1];
-    s[1] ^= s[2];
-    s[0] ^= s[3];
-    s[2] ^= t;
-    s[3] = rotl(s[3], 45);
-    return out;
-}
-
-double SirTracker::FastRng::normal()
-{
-    if (have_spare) {
-        have_spare = false;
-        return spare;
+    // (Marsaglia and Tsang's ziggurat, 2000, as rand_distr has it: layer 0 is the base strip,
+    // x_0 = v / f(r) wide, with the tail beyond r = x_1 drawn by Marsaglia's 1964 method)
+    for (;;) {
+        if (i == 0) {
+            const double r = zx[1];
+            double tx, ty;
+            do {
+                tx = std::log((static_cast<double>(next() >> 11) + 0.5) * 0x1.0p-53) / r;
+                ty = std::log((static_cast<double>(next() >> 11) + 0.5) * 0x1.0p-53);
+            } while (-2.0 * ty < tx * tx);
+            return x < 0.0 ? tx - r : r - tx;
+        }
+        if (zf[i + 1] + (zf[i] - zf[i + 1]) * uniform() < std::exp(-0.5 * x * x)) return x;
+        const std::uint64_t bits = next();
+        i = static_cast<int>(bits & 0xff);
+        x = (static_cast<double>(bits >> 11) * 0x1.0p-52 - 1.0) * zx[i];
+        if ((x < 0.0 ? -x : x) < zx[i + 1]) return x;
     }
-    double u, v, q;
-    do {
-        u = 2.0 * uniform() - 1.0;
-        v = 2.0 * uniform() - 1.0;
-        q = u * u + v * v;
-    } while (q >= 1.0 || q == 0.0);
-    const double f = std::sqrt(-2.0 * std::log(q) / q);
-    spare = v * f;
-    have_spare = true;
-    return u * f;
+}
+
+void SirTracker::set_walker_heading(int p, double psi)
+{
+    aux_(kAuxHeading, p) = psi;
+    sin_cos(psi, aux_(kAuxHeading + 2, p), aux_(kAuxHeading + 1, p));
 }
 
 void SirTracker::set_heading(int p, int foot, double theta)
 {
     x_(foot * kFootRows + 2, p) = theta;
-    aux_(foot * kAuxFoot + kCos, p) = std::cos(theta);
-    aux_(foot * kAuxFoot + kSin, p) = std::sin(theta);
+    sin_cos(theta, aux_(foot * kAuxFoot + kSin, p), aux_(foot * kAuxFoot + kCos, p));
 }
 
 int SirTracker::sole_points(int p, int foot, double* px, double* py, double* pw) const
@@ -184,19 +257,16 @@ int SirTracker::sole_points(int p, int foot, double* px, double* py, double* pw)
         return 1;
     }
     const double c = aux_(foot * kAuxFoot + kCos, p), sn = aux_(foot * kAuxFoot + kSin, p);
-    const double side = foot == 0 ? 1.0 : -1.0;  // the lateral edge: left of a left foot
     const double tau = aux_(foot * kAuxFoot + kTau, p), stance = aux_(foot * kAuxFoot + kStanceDur, p);
     // (without the gait model the stance's duration is not drawn: the typical one)
     const double s = stance >= kStanding ? 2.0 : tau / (stance > 0.0 ? stance : config_.stance_time_s);
     double w[6];
     roll_table().at(s, w);
-    const double L = config_.sole_length_m, W = config_.sole_width_m;
     int n = 0;
     for (int r = 0; r < 4; ++r) {
         if (!(w[r] > 1e-4)) continue;
         for (int k = 0; k < 4; ++k) {
-            const double a = (kRegions[r].along + (k & 1 ? 1.0 : -1.0) * kRegions[r].sd_along) * L;
-            const double l = side * (kRegions[r].lateral + (k & 2 ? 1.0 : -1.0) * kRegions[r].sd_across) * W;
+            const double a = sole_along_[foot][4 * r + k], l = sole_left_[foot][4 * r + k];
             px[n] = cx + a * c - l * sn;
             py[n] = cy + a * sn + l * c;
             pw[n] = 0.25 * w[r];
@@ -211,7 +281,33 @@ bool SirTracker::on_floor(int p, int foot) const
     const int o = foot * kFootRows;
     const double cx = x_(o + 0, p), cy = x_(o + 1, p), h = 0.5 * config_.sole_length_m;
     const double c = aux_(foot * kAuxFoot + kCos, p) * h, s = aux_(foot * kAuxFoot + kSin, p) * h;
-    return g_.tile_at({cx, cy}) >= 0 || g_.tile_at({cx + c, cy + s}) >= 0 || g_.tile_at({cx - c, cy - s}) >= 0;
+    // (floor::Geometry::tile_at(q) >= 0, inline)
+    const double wx = g_.width_m(), wy = g_.depth_m();
+    const auto in = [&](double x, double y) { return x >= 0.0 && y >= 0.0 && x <= wx && y <= wy; };
+    return in(cx, cy) || in(cx + c, cy + s) || in(cx - c, cy - s);
+}
+
+void SirTracker::prepare_constants()
+{
+    inv_.stance_sigma = 1.0 / config_.stance_sigma_m;
+    inv_.angle_sigma = 1.0 / config_.angle_sigma_rad;
+    inv_.limit_var = 1.0 / (config_.limit_sigma_m * config_.limit_sigma_m);
+    inv_.toe_out_sigma = config_.toe_out_sigma_rad > 0.0 ? 1.0 / config_.toe_out_sigma_rad : 0.0;
+    inv_.stance_roughen_time = 1.0 / config_.stance_roughen_time_s;
+    const double L = config_.sole_length_m, W = config_.sole_width_m;
+    for (int foot = 0; foot < 2; ++foot) {
+        const double side = foot == 0 ? 1.0 : -1.0;  // the lateral edge: left of a left foot
+        for (int r = 0; r < 4; ++r) {
+            sole_centre_along_[foot][r] = kRegions[r].along * L;
+            sole_centre_left_[foot][r] = side * kRegions[r].lateral * W;
+            sole_half_along_[r] = kRegions[r].sd_along * L;
+            sole_half_across_[r] = kRegions[r].sd_across * W;
+            for (int k = 0; k < 4; ++k) {
+                sole_along_[foot][4 * r + k] = (kRegions[r].along + (k & 1 ? 1.0 : -1.0) * kRegions[r].sd_along) * L;
+                sole_left_[foot][4 * r + k] = side * (kRegions[r].lateral + (k & 2 ? 1.0 : -1.0) * kRegions[r].sd_across) * W;
+            }
+        }
+    }
 }
 
 void SirTracker::prepare_tiles(std::span<const float> frame)
@@ -268,36 +364,83 @@ void SirTracker::prepare_tiles(std::span<const float> frame)
     if (config_.body_weight_n > 0.0) body_n_est_ = config_.body_weight_n;
     else if (!(body_n_est_ > 0.0)) body_n_est_ = config_.typical_body_n;
     else if (total > 0.5 * body_n_est_) body_n_est_ += (total - body_n_est_) * std::min(1.0, frame_dt_ / 3.0);
+    // The load prior's inverse variances (tile_log_likelihood): walking, standing.
+    const double sd = config_.load_prior_sigma * body_n_est_;
+    load_lam_[0] = sd > 0.0 ? 1.0 / (sd * sd) : 0.0;
+    load_lam_[1] = sd > 0.0 ? 1.0 / (std::max(sd, 0.3 * body_n_est_) * std::max(sd, 0.3 * body_n_est_)) : 0.0;
     load_ref_n_ = config_.load_cap * std::max(config_.body_weight_n > 0.0 ? config_.body_weight_n : body_seen_n_, config_.typical_body_n);
 }
 
 double SirTracker::tile_log_likelihood(int p)
 {
-    constexpr int kMaxPoints = 16, kMaxTiles = 2 * kMaxPoints;
+    constexpr int kMaxTiles = 32;
     int tiles[kMaxTiles];
     double u[2][kMaxTiles][3];
     double frac[2] = {0.0, 0.0};
     int nt = 0;
-    double px[kMaxPoints], py[kMaxPoints], pw[kMaxPoints];
+    const double pitch = g_.pitch_m, inv = 1.0 / pitch, wx = g_.width_m(), wy = g_.depth_m();
+    const int cols = g_.cols, rows = g_.rows;
+    const std::uint8_t beta = beta_[static_cast<std::size_t>(p)];
+    // Load w at (x, y) on tile (r, c), of foot `foot`: its share and moment arms.
+    const auto add = [&](int foot, int r, int c, double w, double x, double y) {
+        const int t = r * cols + c;
+        int k = 0;
+        while (k < nt && tiles[k] != t) ++k;
+        if (k == nt) {
+            tiles[nt] = t;
+            for (int f = 0; f < 2; ++f) u[f][nt][0] = u[f][nt][1] = u[f][nt][2] = 0.0;
+            ++nt;
+        }
+        u[foot][k][0] += w;
+        u[foot][k][1] += w * (x - (c + 0.5) * pitch);
+        u[foot][k][2] += w * (y - (r + 0.5) * pitch);
+        frac[foot] += w;
+    };
+    const auto point = [&](int foot, double w, double x, double y) {
+        // (floor::Geometry::tile_at and tile_centre, inline)
+        if (!(x >= 0.0 && y >= 0.0 && x <= wx && y <= wy)) return;
+        add(foot, std::min(rows - 1, static_cast<int>(y * inv)), std::min(cols - 1, static_cast<int>(x * inv)), w, x, y);
+    };
+    double phase[2] = {0.0, 0.0};  // of a foot in contact: its stance phase (2: standing)
+    double load_phase[2] = {0.0, 0.0};  // the same for the load prior (no stance drawn: inf)
+    bool standing[2] = {false, false};
     for (int foot = 0; foot < 2; ++foot) {
-        const int n = sole_points(p, foot, px, py, pw);
-        const double inv = 1.0 / g_.pitch_m, wx = g_.width_m(), wy = g_.depth_m();
-        for (int i = 0; i < n; ++i) {
-            // (floor::Geometry::tile_at and tile_centre, inline)
-            if (!(px[i] >= 0.0 && py[i] >= 0.0 && px[i] <= wx && py[i] <= wy)) continue;
-            const int c = std::min(g_.cols - 1, static_cast<int>(px[i] * inv)), r = std::min(g_.rows - 1, static_cast<int>(py[i] * inv));
-            const int t = r * g_.cols + c;
-            int k = 0;
-            while (k < nt && tiles[k] != t) ++k;
-            if (k == nt) {
-                tiles[nt] = t;
-                for (int f = 0; f < 2; ++f) u[f][nt][0] = u[f][nt][1] = u[f][nt][2] = 0.0;
-                ++nt;
+        if (!(beta & (1u << foot))) continue;
+        const int o = foot * kFootRows;
+        const double cx = x_(o + 0, p), cy = x_(o + 1, p);
+        const double tau = aux_(foot * kAuxFoot + kTau, p), stance = aux_(foot * kAuxFoot + kStanceDur, p);
+        standing[foot] = stance >= kStanding;
+        const double s = phase[foot] = standing[foot] ? 2.0 : tau / (stance > 0.0 ? stance : config_.stance_time_s);
+        load_phase[foot] = stance > 0.0 ? s : tau / stance;
+        if (!config_.rolling_sole) {
+            point(foot, 1.0, cx, cy);
+            continue;
+        }
+        // The rolling sole (sole_points): each region's 2 x 2 points of a quarter of its
+        // weight; a region wholly on one tile adds its weight at its centre (the same sums).
+        const double c = aux_(foot * kAuxFoot + kCos, p), sn = aux_(foot * kAuxFoot + kSin, p);
+        double w[6];
+        roll_table().at(s, w, 0, 4);
+        for (int r = 0; r < 4; ++r) {
+            if (!(w[r] > 1e-4)) continue;
+            const double qa = sole_centre_along_[foot][r], ql = sole_centre_left_[foot][r];
+            const double qx = cx + qa * c - ql * sn, qy = cy + qa * sn + ql * c;
+            // The region's points are within (ea, el) of its centre along and across the foot.
+            const double ea = sole_half_along_[r], el = sole_half_across_[r];
+            const double ex = std::abs(ea * c) + std::abs(el * sn), ey = std::abs(ea * sn) + std::abs(el * c);
+            if (qx - ex >= 0.0 && qy - ey >= 0.0 && qx + ex <= wx && qy + ey <= wy) {
+                const int c0 = std::min(cols - 1, static_cast<int>((qx - ex) * inv)), c1 = std::min(cols - 1, static_cast<int>((qx + ex) * inv));
+                const int r0 = std::min(rows - 1, static_cast<int>((qy - ey) * inv)), r1 = std::min(rows - 1, static_cast<int>((qy + ey) * inv));
+                if (c0 == c1 && r0 == r1) {
+                    add(foot, r0, c0, w[r], qx, qy);
+                    continue;
+                }
             }
-            u[foot][k][0] += pw[i];
-            u[foot][k][1] += pw[i] * (px[i] - (c + 0.5) * g_.pitch_m);
-            u[foot][k][2] += pw[i] * (py[i] - (r + 0.5) * g_.pitch_m);
-            frac[foot] += pw[i];
+            const double pw = 0.25 * w[r];
+            for (int k = 0; k < 4; ++k) {
+                const double a = sole_along_[foot][4 * r + k], l = sole_left_[foot][4 * r + k];
+                point(foot, pw, cx + a * c - l * sn, cy + a * sn + l * c);
+            }
         }
     }
     // Q(a) = a' H a - 2 g' a: the change of the squared residuals of the touched tiles from
@@ -325,16 +468,15 @@ double SirTracker::tile_log_likelihood(int p)
     if (config_.load_prior_sigma > 0.0) {
         const double bw = body_n_est_;
         for (int foot = 0; foot < 2; ++foot) {
-            if (!(beta_[static_cast<std::size_t>(p)] & (1u << foot))) continue;
-            const double stance = aux_(foot * kAuxFoot + kStanceDur, p), tau = aux_(foot * kAuxFoot + kTau, p);
-            double sd = config_.load_prior_sigma * bw;
-            if (stance >= kStanding) {
+            if (!(beta & (1u << foot))) continue;
+            // (the inverse variances from prepare_tiles; the stance phase as for the sole)
+            if (standing[foot]) {
                 mu[foot] = 0.5 * bw;
-                sd = std::max(sd, 0.3 * bw);
+                lam[foot] = load_lam_[1];
             } else {
-                mu[foot] = bw * gait_force(std::min(1.0, tau / stance));
+                mu[foot] = bw * gait_force_table().at(std::max(0.0, std::min(1.0, load_phase[foot])));  // (NaN: 1)
+                lam[foot] = load_lam_[0];
             }
-            lam[foot] = 1.0 / (sd * sd);
         }
         H00 += lam[0], H11 += lam[1];
         g0 += lam[0] * mu[0], g1 += lam[1] * mu[1];
@@ -348,8 +490,9 @@ double SirTracker::tile_log_likelihood(int p)
         const double det = H00 * H11 - H01 * H01;
         bool inside = false;
         if (det > 1e-12 * H00 * H11) {
-            a0 = (H11 * g0 - H01 * g1) / det;
-            a1 = (H00 * g1 - H01 * g0) / det;
+            const double inv_det = 1.0 / det;
+            a0 = (H11 * g0 - H01 * g1) * inv_det;
+            a1 = (H00 * g1 - H01 * g0) * inv_det;
             inside = a0 >= lo0 && a1 >= lo1 && a0 <= hi && a1 <= hi;
         }
         if (!inside) {
@@ -368,9 +511,41 @@ double SirTracker::tile_log_likelihood(int p)
     } else if (frac[1] > 0.0) {
         a1 = std::clamp(g1 / H11, lo1, hi);
     }
-    aux_(kLoad, p) = a0;
-    aux_(kAuxFoot + kLoad, p) = a1;
     return -0.5 * (Q(a0, a1) + lam[0] * mu[0] * mu[0] + lam[1] * mu[1] * mu[1]);
+}
+
+// log_prior with the gait model: the same priors, the kinematic limits across the heading
+// the walker took at the last step (its cosine and sine kept with it), and the toe-out of the
+// foot put down last; divisions by the config's sigmas as products (inv_).
+double SirTracker::log_prior_gait(int p) const
+{
+    const double dx = x_(0, p) - x_(kFootRows + 0, p), dy = x_(1, p) - x_(kFootRows + 1, p);
+    const double width = std::sqrt(dx * dx + dy * dy);
+    const double angle = std::abs(wrap(x_(2, p) - x_(kFootRows + 2, p)));
+    const double zs = (width - config_.stance_mean_m) * inv_.stance_sigma;
+    const double za = (angle - config_.angle_mean_rad) * inv_.angle_sigma;
+    double q = zs * zs + za * za;
+    if (config_.kinematic_limits) {
+        const double ch = aux_(kAuxHeading + 1, p), sh = aux_(kAuxHeading + 2, p);
+        const double lateral = -sh * dx + ch * dy;  // left's offset to the left of right
+        const double o1 = std::max(0.0, width - config_.max_reach_m), o2 = std::max(0.0, config_.min_width_m - lateral),
+                     o3 = std::max(0.0, lateral - config_.max_width_m);
+        q += (o1 * o1 + o2 * o2 + o3 * o3) * inv_.limit_var;
+        const double close = std::max(0.0, config_.min_apart_m - width) * 100.0;  // the soles overlap (1 cm)
+        q += close * close;
+    }
+    if (config_.toe_out_sigma_rad > 0.0) {
+        // The foot put down last points along the walker's heading, turned out by
+        // toe_out_rad (the one before may still point the way the walker turned from).
+        const std::uint8_t beta = beta_[static_cast<std::size_t>(p)];
+        const int last = beta == 3 ? (aux_(0, p) <= aux_(kAuxFoot, p) ? 0 : 1) : (beta & 1u ? 0 : 1);
+        if (beta & (1u << last)) {
+            const double d = wrap(x_(last * kFootRows + 2, p) - aux_(kAuxHeading, p) - (last ? -1.0 : 1.0) * config_.toe_out_rad) *
+                             inv_.toe_out_sigma;
+            q += d * d;
+        }
+    }
+    return -0.5 * q;
 }
 
 // The walker's heading as `foot` lifts (its lift-off in the aux rows) and the other foot
@@ -393,7 +568,7 @@ void SirTracker::draw_landing(int p, int foot)
     const int ob = (1 - foot) * kFootRows, a = foot * kAuxFoot;
     const double side = foot == 0 ? 1.0 : -1.0;
     const double psi = aux_(kAuxHeading, p);
-    const double c = std::cos(psi), s = std::sin(psi);
+    const double c = aux_(kAuxHeading + 1, p), s = aux_(kAuxHeading + 2, p);
     const bool turn = unif() < config_.turn_share;
     double along, across, th;
     if (!turn) {
@@ -408,15 +583,13 @@ void SirTracker::draw_landing(int p, int foot)
     aux_(a + kLandX, p) = x_(ob + 0, p) + along * c - across * s;
     aux_(a + kLandY, p) = x_(ob + 1, p) + along * s + across * c;
     aux_(a + kLandTh, p) = th;
-    aux_(a + kKind, p) = turn ? 1.0 : 0.0;
 }
 
 double SirTracker::landing_density(int p, int foot, double x, double y) const
 {
     const int ob = (1 - foot) * kFootRows;
     const double side = foot == 0 ? 1.0 : -1.0;
-    const double psi = aux_(kAuxHeading, p);  // as the foot lifted
-    const double c = std::cos(psi), s = std::sin(psi);
+    const double c = aux_(kAuxHeading + 1, p), s = aux_(kAuxHeading + 2, p);  // as the foot lifted
     const double dx = x - x_(ob + 0, p), dy = y - x_(ob + 1, p);
     const double along = c * dx + s * dy, across = -s * dx + c * dy;
     const double straight =
@@ -451,7 +624,8 @@ void SirTracker::refresh_swings()
             const double w = min_jerk(aux_(a + kTau, p) / aux_(a + kSwingDur, p));
             x_(o + 0, p) = aux_(a + kStartX, p) + w * (aux_(a + kLandX, p) - aux_(a + kStartX, p));
             x_(o + 1, p) = aux_(a + kStartY, p) + w * (aux_(a + kLandY, p) - aux_(a + kStartY, p));
-            set_heading(p, foot, wrap(aux_(a + kStartTh, p) + w * wrap(aux_(a + kLandTh, p) - aux_(a + kStartTh, p))));
+            // (a foot in the air keeps no cosine and sine of its heading: see kCos)
+            x_(o + 2, p) = wrap(aux_(a + kStartTh, p) + w * wrap(aux_(a + kLandTh, p) - aux_(a + kStartTh, p)));
         }
     }
 }
@@ -479,45 +653,45 @@ void SirTracker::resample_grouped()
     double mass[2] = {0.0, 0.0};
     int count[2] = {0, 0};
     for (int p = 0; p < n; ++p) {
-        const int g = aux_(kAuxGroup, p) > 0.5 ? 1 : 0;
-        mass[g] += std::exp(w_(p));
+        const int g = group_[static_cast<std::size_t>(p)];
+        mass[g] += expw_(p);  // exp(w_(p)): w_ is normalised to its largest
         ++count[g];
     }
     const double total = mass[0] + mass[1];
     const bool alive[2] = {count[0] > 0 && mass[0] > config_.group_drop * total, count[1] > 0 && mass[1] > config_.group_drop * total};
     const int quota[2] = {alive[0] ? (alive[1] ? n / 2 : n) : 0, alive[1] ? (alive[0] ? n - n / 2 : n) : 0};
-    int out = 0;
-    for (int g = 0; g < 2; ++g) {
-        if (quota[g] == 0) continue;
-        const double step = mass[g] / quota[g];
-        double target = unif() * step, acc = 0.0;
-        int made = 0, last = -1;
-        for (int p = 0; p < n && made < quota[g]; ++p) {
-            if ((aux_(kAuxGroup, p) > 0.5 ? 1 : 0) != g) continue;
-            last = p;
-            acc += std::exp(w_(p));
-            while (made < quota[g] && target < acc) {
-                scratch_.col(out) = x_.col(p);
-                beta_scratch_[static_cast<std::size_t>(out)] = beta_[static_cast<std::size_t>(p)];
-                aux_scratch_.col(out) = aux_.col(p);
-                ++out, ++made;
-                target += step;
-            }
-        }
-        for (; made < quota[g]; ++made, ++out) {  // (rounding)
-            scratch_.col(out) = x_.col(last);
-            beta_scratch_[static_cast<std::size_t>(out)] = beta_[static_cast<std::size_t>(last)];
-            aux_scratch_.col(out) = aux_.col(last);
+    // Both groups in one pass: group 0's copies from column 0 on, group 1's after them.
+    double step[2] = {0.0, 0.0}, target[2] = {0.0, 0.0}, acc[2] = {0.0, 0.0};
+    int out[2] = {0, quota[0]}, made[2] = {0, 0}, last[2] = {-1, -1};
+    for (int g = 0; g < 2; ++g)
+        if (quota[g] > 0) step[g] = mass[g] / quota[g], target[g] = unif() * step[g];
+    const auto copy = [&](int to, int from) {
+        scratch_.col(to) = x_.col(from);
+        beta_scratch_[static_cast<std::size_t>(to)] = beta_[static_cast<std::size_t>(from)];
+        aux_scratch_.col(to) = aux_.col(from);
+        group_scratch_[static_cast<std::size_t>(to)] = group_[static_cast<std::size_t>(from)];
+    };
+    for (int p = 0; p < n && (made[0] < quota[0] || made[1] < quota[1]); ++p) {
+        const int g = group_[static_cast<std::size_t>(p)];
+        if (made[g] >= quota[g]) continue;
+        last[g] = p;
+        acc[g] += expw_(p);
+        while (made[g] < quota[g] && target[g] < acc[g]) {
+            copy(out[g]++, p);
+            ++made[g];
+            target[g] += step[g];
         }
     }
+    for (int g = 0; g < 2; ++g)
+        for (; made[g] < quota[g]; ++made[g]) copy(out[g]++, last[g]);  // (rounding)
     x_.swap(scratch_);
     beta_.swap(beta_scratch_);
     aux_.swap(aux_scratch_);
+    group_.swap(group_scratch_);
     const double top = std::max(alive[0] ? mass[0] / quota[0] : 0.0, alive[1] ? mass[1] / quota[1] : 0.0);
-    for (int p = 0; p < n; ++p) {
-        const int g = aux_(kAuxGroup, p) > 0.5 ? 1 : 0;
-        w_(p) = std::log(mass[g] / quota[g] / top);
-    }
+    double lw[2];
+    for (int g = 0; g < 2; ++g) lw[g] = quota[g] > 0 ? std::log(mass[g] / quota[g] / top) : 0.0;
+    for (int p = 0; p < n; ++p) w_(p) = lw[group_[static_cast<std::size_t>(p)]];
 }
 
 void SirTracker::propagate_gait(double dt)
@@ -527,6 +701,7 @@ void SirTracker::propagate_gait(double dt)
     const double eps = gain_count_ > 0 && proposals_on_ ? config_.landing_proposal : 0.0;
     const double ps = config_.proposal_sigma_m;
     const double rough = std::sqrt(dt / 0.05);  // roughening per frame at 20 Hz, as a diffusion
+    const double inv_dt = 1.0 / dt;
     for (int p = 0; p < config_.particles; ++p) {
         if (flip > 0.0 && unif() < flip) flip_labels(p);
         std::uint8_t& beta = beta_[static_cast<std::size_t>(p)];
@@ -556,19 +731,19 @@ void SirTracker::propagate_gait(double dt)
                     aux_(a + kSwingDur, p) = std::max(0.3 * config_.swing_duration_s,
                                                       config_.swing_duration_s + config_.swing_duration_sigma_s * gauss());
                     aux_(a + kTau, p) = left;
-                    aux_(kAuxHeading, p) = walker_heading_at_lift(p, foot);
+                    set_walker_heading(p, walker_heading_at_lift(p, foot));
                     draw_landing(p, foot);
                 } else {
                     // A stance foot does not move: the roughening shrinks as its frames
                     // accumulate (the kernel of a static parameter's filter).
                     aux_(a + kTau, p) = tau;
                     const double seen = aux_(a + kSeen, p) += dt;
-                    const double k = rough / (1.0 + std::min(seen, 10.0) / config_.stance_roughen_time_s);
+                    const double k = rough / (1.0 + std::min(seen, 10.0) * inv_.stance_roughen_time);
                     pose(0) += k * config_.stance_roughen_m * gauss();
                     pose(1) += k * config_.stance_roughen_m * gauss();
                     const double turn = k * config_.stance_roughen_rad * gauss(), t2 = turn * turn;
                     // cos and sin of the small angle `turn`, by their series
-                    const double ct = 1.0 - t2 / 2.0 * (1.0 - t2 / 12.0), st = turn * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0));
+                    const double ct = 1.0 - t2 * 0.5 * (1.0 - t2 * (1.0 / 12.0)), st = turn * (1.0 - t2 * (1.0 / 6.0) * (1.0 - t2 * 0.05));
                     if (config_.rolling_sole) {
                         // Turn about the foot's centre of pressure, which the frame pins down,
                         // not about its midpoint, which it does not (early in a stance the
@@ -646,9 +821,9 @@ void SirTracker::propagate_gait(double dt)
                     const double vx = lx - x_(ob + 0, p), vy = ly - x_(ob + 1, p), d2 = vx * vx + vy * vy;
                     const double sw = config_.step_width_m;
                     if (d2 > 0.09 && d2 > 4.0 * sw * sw) {
-                        aux_(kAuxHeading, p) = wrap(std::atan2(vy, vx) - std::atan2(side * sw, std::sqrt(d2 - sw * sw)));
+                        set_walker_heading(p, wrap(std::atan2(vy, vx) - std::atan2(side * sw, std::sqrt(d2 - sw * sw))));
                     } else {
-                        aux_(kAuxHeading, p) = wrap(th - side * config_.toe_out_rad);  // turning: as the new foot points
+                        set_walker_heading(p, wrap(th - side * config_.toe_out_rad));  // turning: as the new foot points
                     }
                 }
                 aux_(a + kTau, p) = std::min(dt, tau - dur);
@@ -669,12 +844,12 @@ void SirTracker::propagate_gait(double dt)
             x_(o + 6, p) = x_(o + 3, p);
             x_(o + 7, p) = x_(o + 4, p);
             x_(o + 8, p) = x_(o + 5, p);
-            x_(o + 3, p) = (nx - pose(0)) / dt;
-            x_(o + 4, p) = (ny - pose(1)) / dt;
-            x_(o + 5, p) = wrap(nt - pose(2)) / dt;
+            x_(o + 3, p) = (nx - pose(0)) * inv_dt;
+            x_(o + 4, p) = (ny - pose(1)) * inv_dt;
+            x_(o + 5, p) = wrap(nt - pose(2)) * inv_dt;
             pose(0) = nx;
             pose(1) = ny;
-            set_heading(p, foot, wrap(nt));
+            pose(2) = wrap(nt);  // (no cosine and sine in the air: see kCos)
         }
     }
 }
@@ -740,8 +915,8 @@ void SirTracker::initialise_gait(std::span<const float> frame)
         beta_[static_cast<std::size_t>(p)] = 3;
         double copx, copy;
         draw_cop(copx, copy);
-        aux_(kAuxHeading, p) = psi;
-        aux_(kAuxGroup, p) = first;
+        set_walker_heading(p, psi);
+        group_[static_cast<std::size_t>(p)] = static_cast<std::uint8_t>(first);
         const double th1 = psi + side * config_.toe_out_rad;
         // A foot landed up to 0.6 of a stance ago (its heel may have landed off the floor),
         // or a standing one; its centre of pressure from its midpoint.
@@ -787,53 +962,59 @@ void SirTracker::initialise_gait(std::span<const float> frame)
     }
 }
 
-void SirTracker::estimate_gait(double best_w)
+void SirTracker::estimate_gait(int best)
 {
     // The particles whose labels agree with the best one's (its left foot nearer their left
     // than their right), and those that see the feet the other way round: the estimate is
-    // the weighted mean of the heavier group, its labels as that group has them.
-    int best = 0;
-    for (int p = 1; p < config_.particles; ++p)
-        if (w_(p) > w_(best)) best = p;
+    // the weighted mean of the heavier group, its labels as that group has them. With label
+    // groups: the heavier label group's (both groups' sums in one pass).
     const auto agrees = [&](int p) {
         const auto d = [&](int a, int b) { return std::hypot(x_(a, p) - x_(b, best), x_(a + 1, p) - x_(b + 1, best)); };
         return d(0, 0) + d(kFootRows, kFootRows) <= d(0, kFootRows) + d(kFootRows, 0);
     };
-    double same = 0.0, other = 0.0;
-    bool want = true;
+    double mass[2] = {0.0, 0.0}, acc[2][2][5] = {};
+    const auto add = [&](int g, int p) {
+        const double v = expw_(p);
+        mass[g] += v;
+        for (int foot = 0; foot < 2; ++foot) {
+            const int o = foot * kFootRows;
+            double* a = acc[g][foot];
+            a[0] += v * x_(o + 0, p);
+            a[1] += v * x_(o + 1, p);
+            if ((beta_[static_cast<std::size_t>(p)] >> foot) & 1u) {
+                a[2] += v * aux_(foot * kAuxFoot + kCos, p);
+                a[3] += v * aux_(foot * kAuxFoot + kSin, p);
+                if (on_floor(p, foot)) a[4] += v;
+            } else {  // (a foot in the air keeps no cosine and sine of its heading)
+                double sn, cs;
+                sin_cos(x_(o + 2, p), sn, cs);
+                a[2] += v * cs;
+                a[3] += v * sn;
+            }
+        }
+    };
     int group = 0;
     if (config_.label_groups) {
+        for (int p = 0; p < config_.particles; ++p) add(group_[static_cast<std::size_t>(p)], p);
         // The group reported last time keeps the estimate until the other weighs 4 times
         // as much (the labels do not flicker while the two readings are close).
-        double mass[2] = {0.0, 0.0};
-        for (int p = 0; p < config_.particles; ++p) mass[aux_(kAuxGroup, p) > 0.5 ? 1 : 0] += std::exp(w_(p) - best_w);
         group = shown_group_ >= 0 ? shown_group_ : (mass[1] > mass[0] ? 1 : 0);
         if (mass[1 - group] > 4.0 * mass[group] || mass[group] == 0.0) group = 1 - group;
         shown_group_ = group;
     } else {
-        for (int p = 0; p < config_.particles; ++p) (agrees(p) ? same : other) += std::exp(w_(p) - best_w);
-        want = same >= other;
+        double same = 0.0, other = 0.0;
+        for (int p = 0; p < config_.particles; ++p) (agrees(p) ? same : other) += expw_(p);
+        const bool want = same >= other;
+        for (int p = 0; p < config_.particles; ++p)
+            if (agrees(p) == want) add(0, p);
     }
-    double sw = 0.0, acc[2][5] = {};
-    for (int p = 0; p < config_.particles; ++p) {
-        if (config_.label_groups ? (aux_(kAuxGroup, p) > 0.5 ? 1 : 0) != group : agrees(p) != want) continue;
-        const double v = std::exp(w_(p) - best_w);
-        sw += v;
-        for (int foot = 0; foot < 2; ++foot) {
-            const int o = foot * kFootRows;
-            acc[foot][0] += v * x_(o + 0, p);
-            acc[foot][1] += v * x_(o + 1, p);
-            acc[foot][2] += v * aux_(foot * kAuxFoot + kCos, p);
-            acc[foot][3] += v * aux_(foot * kAuxFoot + kSin, p);
-            if ((beta_[static_cast<std::size_t>(p)] >> foot) & 1u && on_floor(p, foot)) acc[foot][4] += v;
-        }
-    }
+    const double sw = mass[group];
     for (int foot = 0; foot < 2; ++foot) {
         FootEstimate& e = estimate_.feet[static_cast<std::size_t>(foot)];
-        e.x_m = acc[foot][0] / sw;
-        e.y_m = acc[foot][1] / sw;
-        e.theta_rad = std::atan2(acc[foot][3], acc[foot][2]);
-        e.contact = acc[foot][4] > 0.5 * sw;
+        e.x_m = acc[group][foot][0] / sw;
+        e.y_m = acc[group][foot][1] / sw;
+        e.theta_rad = std::atan2(acc[group][foot][3], acc[group][foot][2]);
+        e.contact = acc[group][foot][4] > 0.5 * sw;
     }
 }
 

@@ -20,6 +20,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <span>
@@ -317,6 +318,7 @@ private:
     void resample();
     void resample_systematic();
     double log_prior(int particle) const;
+    double log_prior_gait(int particle) const;
     void propagate(double dt);
     // The gait model, the rolling sole and the tile likelihood (sir_gait.cpp).
     bool uses_aux() const { return config_.gait_model || config_.rolling_sole || config_.tile_likelihood; }
@@ -333,20 +335,78 @@ private:
     void prepare_tiles(std::span<const float> frame);
     int sole_points(int particle, int foot, double* px, double* py, double* pw) const;
     double tile_log_likelihood(int particle);
-    void estimate_gait(double best_w);
+    void estimate_gait(int best);  // (from expw_; best: the heaviest particle)
     bool on_floor(int particle, int foot) const;
+    void prepare_constants();
 
-    // The gait model draws from its own generator (xoshiro256**, normals by Marsaglia's
-    // polar method in pairs): several times quicker than std::normal_distribution on
-    // mt19937_64, which the seed's filter keeps (its draws stay as they were).
+    // The gait model draws from its own generator (xoshiro256**, normals by a ziggurat of
+    // 256 layers: one 64-bit draw for 99% of them): many times quicker than
+    // std::normal_distribution on mt19937_64, which the seed's filter keeps (its draws stay
+    // as they were).
     struct FastRng {
         std::uint64_t s[4] = {};
-        double spare = 0.0;
-        bool have_spare = false;
+        const double* zx = nullptr;  // the ziggurat's layers: x_i and f(x_i), 257 each
+        const double* zf = nullptr;
         void seed(std::uint64_t v);
-        std::uint64_t next();
+        std::uint64_t next()
+        {
+            const auto rotl = [](std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); };
+            const std::uint64_t out = rotl(s[1] * 5, 7) * 9, t = s[1] << 17;
+            s[2] ^= s[0];
+            s[3] ^= s[1];
+            s[1] ^= s[2];
+            s[0] ^= s[3];
+            s[2] ^= t;
+            s[3] = rotl(s[3], 45);
+            return out;
+        }
         double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-        double normal();
+        double normal()
+        {
+            const std::uint64_t bits = next();
+            const int i = static_cast<int>(bits & 0xff);  // the layer (the low bits: xoshiro256** scrambles them)
+            const double x = (static_cast<double>(bits >> 11) * 0x1.0p-52 - 1.0) * zx[i];  // in (-x_i, x_i)
+            if ((x < 0.0 ? -x : x) < zx[i + 1]) return x;  // within the layer's rectangle under the curve
+            return normal_edge(i, x);
+        }
+        double normal_edge(int i, double x);  // the wedge or (i = 0) the tail
+    };
+    // The seed's filter's generator: mt19937_64, with uniform and normal deviates drawn
+    // from it as libstdc++'s std::uniform_real_distribution and std::normal_distribution
+    // (Marsaglia's polar method, in pairs) draw them, the same values, written out: its
+    // std::generate_canonical takes a long-double logarithm per call, half the seed's
+    // filter's time.
+    struct SeedRng {
+        std::mt19937_64 engine;
+        double saved = 0.0;
+        bool have_saved = false;
+        void seed(std::uint64_t v)
+        {
+            engine.seed(v);
+            have_saved = false;
+        }
+        double uniform()  // [0, 1)
+        {
+            const double u = static_cast<double>(engine()) * 0x1.0p-64;
+            return u < 1.0 ? u : 0x1.fffffffffffffp-1;
+        }
+        double normal()
+        {
+            if (have_saved) {
+                have_saved = false;
+                return saved * 1.0 + 0.0;
+            }
+            double x, y, r2;
+            do {
+                x = 2.0 * uniform() - 1.0;
+                y = 2.0 * uniform() - 1.0;
+                r2 = x * x + y * y;
+            } while (r2 > 1.0 || r2 == 0.0);
+            const double mult = std::sqrt(-2.0 * std::log(r2) / r2);
+            saved = x * mult;
+            have_saved = true;
+            return y * mult * 1.0 + 0.0;
+        }
     };
     double gauss() { return fast_.normal(); }
     double unif() { return fast_.uniform(); }
@@ -354,14 +414,13 @@ private:
     floor::Geometry g_;
     SirConfig config_;
     InitialPose init_;
-    std::mt19937_64 rng_;
-    std::normal_distribution<double> normal_{0.0, 1.0};
-    std::uniform_real_distribution<double> uniform_{0.0, 1.0};
+    SeedRng rng_;
     FastRng fast_;
 
     Eigen::Matrix<double, 18, Eigen::Dynamic> x_, scratch_;
     std::vector<std::uint8_t> beta_, beta_scratch_;  // bit 0 left, bit 1 right in contact
     Eigen::VectorXd w_, cumulative_;  // w_: weights, or their logarithms with log_weights
+    Eigen::VectorXd expw_;  // with log_weights: exp(w_ - the largest), once per frame
     Eigen::VectorXd z_;          // the frame, negatives as 0
     Eigen::VectorXd zero_term_;  // per sensor: S's term when H predicts 0 there
     double zero_sum_ = 0.0;
@@ -374,12 +433,14 @@ private:
     bool empty_floor_ = false; // this frame carries less than start_force_n (exit_step)
     // Per particle (columns), with uses_aux(): per foot (rows o = foot * kAuxFoot) the time
     // in its phase, the swing's start pose (o + 1..3) and landing (o + 4..6), the swing's
-    // duration, the load solved for it, the landing's kind (0 step, 1 turn), the stance's
-    // duration, how long the filter has seen the stance, and the cosine and sine of the
-    // foot's heading (x_ row o + 2, kept with it by set_heading); per particle the walker's
-    // heading at the last step, and its label group.
-    static constexpr int kAuxFoot = 14, kAuxHeading = 2 * kAuxFoot, kAuxGroup = kAuxHeading + 1, kAuxRows = kAuxGroup + 1;
+    // duration, the stance's duration, how long the filter has seen the stance, and the
+    // cosine and sine of the foot's heading (x_ row o + 2, kept with it by set_heading while
+    // the foot is in contact); per particle the walker's heading at the last step and its
+    // cosine and sine (set_walker_heading); and apart, its label group (0 or 1, group_).
+    static constexpr int kAuxFoot = 12, kAuxHeading = 2 * kAuxFoot, kAuxRows = kAuxHeading + 3;
+    void set_walker_heading(int particle, double psi);
     Eigen::MatrixXd aux_, aux_scratch_;
+    std::vector<std::uint8_t> group_, group_scratch_;
     // Per tile, with tile_likelihood: net force, moments about its centre, and the inverse
     // variances of force and moments; the last frame's forces; the tiles that gained load.
     Eigen::Matrix<double, 5, Eigen::Dynamic> tile_obs_;
@@ -395,6 +456,16 @@ private:
     int shown_group_ = -1;        // the label group the estimate came from (label_groups)
     bool proposals_on_ = true;    // this step of the gait model may use the frame's landings
     double load_ref_n_ = 0.0;   // the most one foot may carry
+    double load_lam_[2] = {0.0, 0.0};  // the load prior's inverse variances, walking and standing
+    // The rolling sole's 16 points (4 regions x 2 x 2) from the foot's midpoint, along it and
+    // to its left, per foot (the right one mirrored): from the config, once.
+    double sole_along_[2][16] = {}, sole_left_[2][16] = {};
+    double sole_centre_along_[2][4] = {}, sole_centre_left_[2][4] = {};  // the regions' centres
+    double sole_half_along_[4] = {}, sole_half_across_[4] = {};          // and half-spreads
+    // Reciprocals of the config's constants the gait model divides by per particle.
+    struct Inverses {
+        double stance_sigma = 0, angle_sigma = 0, limit_var = 0, toe_out_sigma = 0, stance_roughen_time = 0;
+    } inv_;
 };
 
 }  // namespace niw::track
