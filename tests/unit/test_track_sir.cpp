@@ -349,9 +349,9 @@ TEST(TrackSirImproved, EachSwitchAloneAndAllTogetherRunSeededAndFinite)
         // the gait model and its companions, alone (with the log weights it needs) and
         // each left out of improved()
         if (k == 13) c.gait_model = c.log_weights = true;
-        if (k == 14) c.rolling_sole = true;
+        if (k == 14) c.gait_model = c.rolling_sole = c.log_weights = true;  // (the sole needs the gait model)
         if (k == 15) c.tile_likelihood = true;
-        if (k == 16) c.tile_likelihood = c.rolling_sole = true, c.log_weights = true, c.load_prior_sigma = 0.3;
+        if (k == 16) c.gait_model = c.tile_likelihood = c.rolling_sole = true, c.log_weights = true, c.load_prior_sigma = 0.3;
         if (k == 17) c = all, c.landing_proposal = 0.0;
         if (k == 18) c = all, c.label_groups = false, c.label_flip_per_s = 0.5;
         if (k == 19) c = all, c.rolling_sole = false;
@@ -359,6 +359,11 @@ TEST(TrackSirImproved, EachSwitchAloneAndAllTogetherRunSeededAndFinite)
         if (k == 21) c = all, c.error_time_s = 0.05, c.stance_time_jitter_s = 0.0, c.systematic_resampling = false;
         if (k >= 8) c.particles = std::min(c.particles, 1000);
         ASSERT_EQ(niw::track::validate(c), nullptr) << k;
+        if (k == 0) {  // the rolling sole alone has no stance phase or heading to roll by: refused
+            SirConfig sole;
+            sole.rolling_sole = true;
+            EXPECT_NE(niw::track::validate(sole), nullptr);
+        }
         const TrackRun a = run(p, c), b = run(p, c);
         ASSERT_EQ(a.est.size(), b.est.size());
         for (std::size_t n = 0; n < a.est.size(); ++n)

@@ -83,6 +83,7 @@ const char* validate(const SirConfig& c)
         return "load cap: bad factor or body weight";
     if (!(c.landing_proposal >= 0.0 && c.landing_proposal <= 1.0)) return "landing proposal: not in [0, 1]";
     if (c.landing_proposal > 0.0 && !c.gait_model) return "landing proposal: needs the gait model";
+    if (c.rolling_sole && !c.gait_model) return "rolling sole: needs the gait model (its stance phase and headings)";
     if (!positive_finite(c.proposal_sigma_m)) return "proposal sigma: not a positive length";
     if (!nonnegative_finite(c.anneal_s) || !nonnegative_finite(c.label_flip_per_s)) return "anneal or label flip: not finite >= 0";
     if (!(c.group_drop > 0.0 && c.group_drop < 0.5)) return "group drop: not in (0, 0.5)";

@@ -215,7 +215,7 @@ struct SirConfig {
     //     larger errors); past the stance (standing) the quiet-standing balance (centre of
     //     pressure at 41% of the foot). Off (point feet, the same H otherwise): cross 0.16
     //     -> 0.39 m, diagonal 0.18 -> 0.40 m (tracker seed 1).
-    bool rolling_sole = false;
+    bool rolling_sole = false;  // needs gait_model (validate() refuses it without)
     // 11. Tile likelihood: instead of S, a Gaussian likelihood of each tile's net force and
     //     moments (the sums over its corners, which carry all that the tile tells: the
     //     floor is a set of plates in equilibrium), with the standard deviation tile_sigma_n
