@@ -159,10 +159,10 @@ rstp = m.obj(X + 420, Y, "r \\$0-step")
 mstp = m.msg(X + 420, Y + 30, "step tile \\$1 amplitude \\$2")
 m.chain(rstp, mstp)
 m.wire(mstp, 0, pst)
-# DSP on at load
-lb = m.obj(X + 420, Y + 140, "loadbang")
+# DSP is the caller's (-send "pd dsp 1"), as in pavement-alarm.pd: the patch opens cleanly
+# anywhere, also where there is no sound card
 dsp = m.msg(X + 420, Y + 170, "\\; pd dsp 1")
-m.chain(lb, dsp)
+m.text(X + 510, Y + 170, "<- DSP on (headless: -send \"pd dsp 1\")", 30)
 # 36 tiles, drawn as the floor (row 0 at the bottom)
 TX, TY, DX, DY = 20, 560, 170, 34
 tiles = []

@@ -17,7 +17,6 @@ check "niw eq sweep writes the sweep" "$niw" eq sweep --seconds 3 -o "$work/swee
 NIW_TOP=$top "$py" - "$work" <<'PYEOF' || { fails=$((fails + 1)); failed_checks+="FAIL the recordings (above)"$'\n'; }
 import os, sys
 import numpy as np
-sys.path.insert(0, os.path.join(os.environ["NIW_TOP"], "tests", "e2e", "lib"))
 import pdrun
 work = sys.argv[1]
 sweep, rate = pdrun.read_float_wav(f"{work}/sweep.wav")
@@ -45,7 +44,6 @@ done
 NIW_TOP=$top "$py" - "$work" <<'PYEOF' || { fails=$((fails + 1)); failed_checks+="FAIL the measured responses (above)"$'\n'; }
 import os, sys
 import numpy as np
-sys.path.insert(0, os.path.join(os.environ["NIW_TOP"], "tests", "e2e", "lib"))
 import pdrun
 work = sys.argv[1]
 tile, rate = pdrun.read_float_wav(f"{work}/tile.wav")

@@ -34,23 +34,14 @@ check "niw eq design (fbe-lowdelay, 64 bands) wrote the gains and the filter" te
 NIW_TOP=$top "$py" - "$work" <<'EOF' || fails=$((fails + 1))
 import os, re, sys
 import numpy as np
-sys.path.insert(0, os.path.join(os.environ["NIW_TOP"], "tests", "e2e", "lib"))
 import pdrun
 
 work = sys.argv[1]
 rate = 48000
 from checks import check, done
 
-def wav(name, x):
-    p = os.path.join(work, name)
-    pdrun.write_wav(p, x, rate)
-    return p
-
-def impulses(at_ms, seconds):
-    x = np.zeros(int(seconds * rate))
-    for t in at_ms:
-        x[int(t * rate / 1000)] = 1.0
-    return x
+wav = lambda name, x: pdrun.save(work, name, x, rate)  # noqa: E731
+impulses = lambda at_ms, seconds: pdrun.impulses(at_ms, seconds, rate)  # noqa: E731
 
 def bark(r):
     return 1.0674 * np.sqrt(2 / np.pi * np.arctan(0.06583 * r / 1000)) - 0.1916

@@ -21,7 +21,7 @@ listen=19510 remote=19519
 
 pd -nogui -nosound -r 48000 -noprefs -stderr -path "$top/build/pd" -open "$top/patches/floor-haptics.pd" \
    -open "$lib/remote.pd" -send "test-remote listen $remote" -send "floor-haptics-listen $listen" \
-   -send "floor-haptics-record $work/out.wav" > "$work/pd.txt" 2>&1 &
+   -send "floor-haptics-record $work/out.wav" -send "pd dsp 1" > "$work/pd.txt" 2>&1 &
 check "floor-haptics.pd listens on the port it was given" wait_for_lines "$work/pd.txt" "listening on port $listen" 1 10
 check "all 36 equalisers read their load table" wait_for_lines "$work/pd.txt" "tile-loads.csv: 5 loads, 0-1000 N, 64 bands" 36 10
 sleep 0.5
@@ -38,7 +38,6 @@ check "the recording is there" test -s "$work/out.wav"
 NIW_TOP=$top "$py" - "$work" <<'EOF' || fails=$((fails + 1))
 import csv, os, re, sys
 import numpy as np
-sys.path.insert(0, os.path.join(os.environ["NIW_TOP"], "tests", "e2e", "lib"))
 import pdrun
 work = sys.argv[1]
 from checks import check, done

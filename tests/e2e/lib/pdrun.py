@@ -40,6 +40,21 @@ def write_wav(path, x, rate=48000):
         f.write(b"RIFF" + len(riff).to_bytes(4, "little") + riff)
 
 
+def save(work, name, x, rate=48000):
+    """write_wav into the folder WORK; returns the path."""
+    path = os.path.join(work, name)
+    write_wav(path, x, rate)
+    return path
+
+
+def impulses(at_ms, seconds, rate=48000):
+    """Unit impulses at those times (ms) in a signal SECONDS long."""
+    x = np.zeros(int(seconds * rate))
+    for t in at_ms:
+        x[int(t * rate / 1000)] = 1.0
+    return x
+
+
 def read_float_wav(path):
     """Reads the 32-bit float or 16/24/32-bit integer WAV that pd or niw wrote: (x, rate);
     x has shape (n,) for mono or (n, channels)."""
