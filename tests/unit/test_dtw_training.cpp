@@ -2,9 +2,11 @@
 // reference recovered from warped noisy copies (medoid and DBA), a threshold that takes
 // every example and no rejected stretch, and template CSV round trips and refusals.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <random>
 
@@ -140,7 +142,11 @@ TEST(DtwTemplateCsv, RoundTripsMonoAndMultichannel)
     EXPECT_EQ(u.normalisation, Normalisation::body_weight);
 
     Template m = make_template({1, 2, 3, 4, 5, 6}, 2, 3, "jump");
-    const std::string path = "/tmp/niw-dtw-test-template.csv";
+    char name[] = "/tmp/niw-dtw-test-XXXXXX";  // unique: test runs side by side do not collide
+    const int fd = mkstemp(name);
+    ASSERT_GE(fd, 0);
+    close(fd);
+    const std::string path = name;
     save_template_csv(m, path);
     const Template v = load_template_csv(path);
     std::remove(path.c_str());
