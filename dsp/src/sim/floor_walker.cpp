@@ -9,6 +9,7 @@
 #include <string>
 
 #include "floor_random.hpp"
+#include "gait_curves.hpp"
 #include "niw/sim/floor_walker.hpp"
 
 namespace niw::sim {
@@ -17,26 +18,10 @@ namespace {
 
 using std::numbers::pi;
 
-double smoothstep(double a, double b, double x)
-{
-    if (x <= a) return 0.0;
-    if (x >= b) return 1.0;
-    const double u = (x - a) / (b - a);
-    return u * u * (3.0 - 2.0 * u);
-}
 
-// Minimum-jerk position profile on [0, 1] (zero velocity and acceleration at both ends),
-// the usual model of a voluntary point-to-point movement; and its second derivative.
-double min_jerk(double u)
-{
-    u = std::clamp(u, 0.0, 1.0);
-    return u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
-}
-double min_jerk_acc(double u)
-{
-    if (u <= 0.0 || u >= 1.0) return 0.0;
-    return u * (60.0 + u * (-180.0 + 120.0 * u));
-}
+using gait_curves::min_jerk;
+using gait_curves::min_jerk_acc;
+using gait_curves::smoothstep;
 
 // A raised cosine on [a, b], 1 at the middle, smooth at both ends.
 double hump(double x, double a, double b)

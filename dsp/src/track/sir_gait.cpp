@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "niw/track/sir.hpp"
+#include "../sim/gait_curves.hpp"
 
 namespace niw::track {
 
@@ -52,19 +53,8 @@ void sin_cos(double a, double& s, double& c)
     c = (k + 1) & 2 ? -b0 : b0;
 }
 
-double smoothstep(double a, double b, double x)
-{
-    if (x <= a) return 0.0;
-    if (x >= b) return 1.0;
-    const double u = (x - a) / (b - a);
-    return u * u * (3.0 - 2.0 * u);
-}
-
-double min_jerk(double u)
-{
-    u = std::clamp(u, 0.0, 1.0);
-    return u * u * u * (10.0 + u * (-15.0 + 6.0 * u));
-}
+using gait_curves::min_jerk;
+using gait_curves::smoothstep;
 
 // The sole's pressure regions (heel, lateral midfoot, metatarsal heads, toes): centre along
 // the foot (fraction of its length, heel -) and towards its lateral edge (fraction of its
