@@ -1,7 +1,8 @@
 // niw track: force frames (CSV t,s0..s143) -> feet (CSV t,left_x,left_y,left_theta,
-// left_contact,right_x,...; CONTRACTS.md sections 1 and 4), one row per input frame, by
-// the SIR particle filter of seed section 3 (niw/track/sir.hpp). With --truth it scores the
-// estimate as seed Table 3.1 does. This file is options, CSV in and out, and the scoring.
+// left_contact,right_x,...; CONTRACTS.md sections 1 and 4), one row per input frame, by the
+// stance tracker (niw/track/stance.hpp) or the SIR particle filter of seed section 3
+// (niw/track/sir.hpp). With --truth it scores the estimate as seed Table 3.1 does
+// (track_score.cpp). This file is options, CSV in and out.
 #include <array>
 #include <cerrno>
 #include <charconv>
@@ -18,6 +19,8 @@
 #include "niw/floor/filters.hpp"
 #include "niw/floor/geometry.hpp"
 #include "niw/track/sir.hpp"
+#include "niw/track/stance.hpp"
+#include "track_score.hpp"
 #include "verbs.hpp"
 
 namespace niw::cli {
@@ -27,24 +30,44 @@ namespace {
 const char kUsage[] = R"(usage: niw track [options] FRAMES.csv
 
 Tracks one pedestrian's feet on the NIW floor from force frames (CSV t,s0,...,s143 in
-newtons, one header line; `niw sim floor` writes them) with the SIR particle filter of
-seed section 3, and writes one row per input frame:
+newtons, one header line; `niw sim floor` writes them) and writes one row per input frame:
 t,left_x,left_y,left_theta,left_contact,right_x,right_y,right_theta,right_contact
-(the MAP particle's feet: midpoints in metres, headings in radians, contact 0 or 1).
+(midpoints in metres, headings in radians, contact 0 or 1).
+
+By default the stance tracker (docs/tracking.md): the floor's contacts (as `niw contacts`
+finds them) are the stances; which foot made each is weighed over the 32 likeliest
+labellings; a stance's midpoint comes from its centre of pressure's heel-to-toe roll; a
+foot in the air is carried towards its mirrored step. It assumes nothing about where the
+walker goes: standing, turning on the spot, side and back steps, stopping, sliding. While
+the floor carries load the feet are on it. With --smoothed it writes the fixed-lag
+smoothed feet instead (each frame estimated with --lag seconds of what came after).
 Until the floor first carries 50 N the rows repeat the starting pose with contact 0.
-The defaults are the seed's Table 3.2: 200 particles, initial noise 4.572 cm, roughening
-0.003048 cm / rad, stance prior N(30.48 cm, 30.48 cm), angle prior N(0, pi/2), drift
-noise 0.3048 cm and 0.003048 rad, gamma 0.9, alpha 0.55, delta 0.55.
+
+--seed-filter selects the seed's SIR filter with its Table 3.2 values: 200 particles,
+initial noise 4.572 cm, roughening 0.003048 cm / rad, stance prior N(30.48 cm, 30.48 cm),
+angle prior N(0, pi/2), drift noise 0.3048 cm and 0.003048 rad, gamma 0.9, alpha 0.55,
+delta 0.55 (the MAP particle's feet); --improved the improved SIR filter. The options
+from --particles to --contact-stay below are the SIR filters' (they need one of them).
 
   FRAMES.csv          the frames; - for stdin
   -o OUT              write the feet CSV to OUT (default: stdout)
+  --seed-filter       the seed's SIR filter (Table 3.2)
+  --tracker NAME      stance (default), seed (= --seed-filter) or improved (= --improved)
+  --smoothed          stance tracker: write the fixed-lag smoothed feet (one row per frame,
+                      the same columns; the last frames with what the stream left)
+  --lag S             the smoother's lag in seconds, 0 to 2 (default 0.5)
   --truth T.csv       ground-truth feet (same columns, one row per frame, as `niw sim
                       floor --truth` writes): print the RMS position errors of seed Table
                       3.1 (per foot, frames with and without true contact, all frames;
                       windowed: the best match within +-0.5 s, 10 samples at 20 Hz),
                       left/right labelling accuracy and contact-state accuracy to stderr;
                       scored are the frames with the walker on the floor (a true foot in
-                      contact); frames with nobody on it are counted apart
+                      contact); frames with nobody on it are counted apart. Then one
+                      `targets NAME:` line per filter with the figures of
+                      docs/tracking.md: RMS over feet in contact and over all feet
+                      (before the second footfall with the nearer labelling), frames
+                      with wrong labels from the second footfall on, contact state,
+                      frames with an estimate off the floor while it carries load
   --particles N       number of particles (default 200; 5000 with --improved)
   --seed S            random seed (default 1); the same seed gives the same output
   --heading RAD       heading of the starting pose (default 0: walking towards +x)
@@ -90,9 +113,10 @@ noise 0.3048 cm and 0.003048 rad, gamma 0.9, alpha 0.55, delta 0.55.
                       other (the walker stops), instead of drifting; --no-exit-step: off
   --contact-stay P    probability that the contact state stays in a step, in place of
                       --delta (default 0: --delta's)
-  --compare           with --truth: run the faithful and the improved filter (each with
-                      its defaults and the other options given) and print their Table
-                      3.1 side by side; the CSV is the one selected
+  --compare           with --truth: run the stance tracker (causal and smoothed), the
+                      faithful and the improved SIR filter (each with its defaults and
+                      the other options given) and print their Table 3.1 side by side;
+                      the CSV is the one selected
   --filter            first pass each frame through the data server's filters with
                       [niw/floor]'s defaults (spike median of 3, re-zero of unloaded
                       sensors, noise gate 0.5 N), as patches/aggregator.pd does
@@ -107,6 +131,10 @@ is skipped (its row repeats the last estimate) and counted on stderr.
 )";
 
 struct Options {
+    track::TrackerKind kind = track::TrackerKind::stance;
+    double lag_s = -1.0;   // --lag
+    bool smoothed = false; // --smoothed
+    std::string sir_option;  // the first SIR-only option given (refused with the stance tracker)
     track::SirConfig sir;
     std::vector<std::string> without;  // --without: improvements to switch off
     track::InitialPose init;
@@ -171,9 +199,27 @@ Options parse(int argc, char** argv)
     Options o;
     bool have_in = false;
     std::string v;
+    static const char* const kSirOptions[] = {
+        "--particles", "--seed", "--heading", "--drift-sigma", "--roughen-sigma", "--delta", "--literal-gamma",
+        "--inverse-distance", "--power", "--reading-floor", "--swing-time", "--swing-sigma", "--restart",
+        "--contact-stay", "--footprint", "--exit-step", "--no-exit-step", "--point-feet", "--sole-samples", "--mean",
+        "--without", "--gait", "--log-weights", "--systematic", "--limits"};
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
-        if (take_option(argc, argv, i, "--particles", v)) {
+        for (const char* name : kSirOptions)
+            if (o.sir_option.empty() && a.substr(0, a.find('=')) == name) o.sir_option = name;
+        if (a == "--seed-filter") {
+            o.kind = track::TrackerKind::seed;
+        } else if (take_option(argc, argv, i, "--tracker", v)) {
+            if (!track::parse_tracker(v, o.kind)) throw UsageError{"--tracker: '" + v + "' is not stance, seed or improved"};
+            if (o.kind == track::TrackerKind::improved) set_improvements(o.sir, true, o.particles_given);
+        } else if (a == "--smoothed") {
+            o.smoothed = true;
+        } else if (take_option(argc, argv, i, "--lag", v)) {
+            o.lag_s = parse_number("--lag", v);
+            if (!(o.lag_s >= 0 && o.lag_s <= track::StanceConfig::max_lag_s))
+                throw UsageError{"--lag: '" + v + "' is not 0 to 2 seconds"};
+        } else if (take_option(argc, argv, i, "--particles", v)) {
             const long n = parse_integer("--particles", v);
             if (n < 1 || n > 10'000'000) throw UsageError{"--particles: '" + v + "' is not 1 to 10000000"};
             o.sir.particles = static_cast<int>(n);
@@ -222,6 +268,7 @@ Options parse(int argc, char** argv)
         } else if (a == "--mean") {
             o.sir.mean_estimate = true;
         } else if (a == "--improved") {
+            o.kind = track::TrackerKind::improved;
             set_improvements(o.sir, true, o.particles_given);
         } else if (take_option(argc, argv, i, "--without", v)) {
             std::size_t from = 0;
@@ -253,6 +300,11 @@ Options parse(int argc, char** argv)
         }
     }
     for (const std::string& name : o.without) switch_off(o.sir, name);
+    const bool sir = o.kind != track::TrackerKind::stance;
+    if (!sir && !o.compare && !o.sir_option.empty())
+        throw UsageError{o.sir_option + ": an option of the SIR filters; give --seed-filter or --improved first"};
+    if (sir && (o.smoothed || o.lag_s >= 0))
+        throw UsageError{std::string(o.smoothed ? "--smoothed" : "--lag") + ": the stance tracker's smoother (the SIR filters have none)"};
     if (!have_in) throw UsageError{"no input: give a frames CSV, or - for stdin"};
     if (o.compare && o.truth.empty()) throw UsageError{"--compare: needs --truth"};
     if (!o.plot.empty() && o.truth.empty()) throw UsageError{"--plot: needs --truth"};
@@ -260,218 +312,75 @@ Options parse(int argc, char** argv)
     return o;
 }
 
-struct FeetRow {
-    double t = 0.0;
-    std::array<double, 2> x{}, y{}, theta{};
-    std::array<bool, 2> contact{};
+// One tracker's rows, one per frame: causal, and smoothed when it has a smoother.
+struct Run {
+    std::vector<FeetRow> causal, smoothed;
+    long skipped = 0;
 };
 
-
-// Seed Table 3.1 and the labelling and contact scores of `est` against `truth` (row by
-// row; the shorter decides). Only frames with the walker on the floor are scored: at
-// least one true foot in contact (walking always has one; the seed's recordings were of
-// pedestrians crossing the apparatus). Frames with nobody on the floor (the cross walk
-// turns round beyond the floor's edge) leave nothing to observe; they are counted apart
-// with their error, for information.
-struct Scores {
-    // [foot 0 left, 1 right][0 no contact, 1 contact, 2 all]: RMS error and windowed RMS.
-    double rms[2][3] = {}, windowed[2][3] = {};
-    long count[2][3] = {};
-    long labels_ok = 0, contact_ok = 0, frames = 0;
-    long swaps = 0;             // scored frames where the labels turn from right to wrong
-    long off_floor = 0;         // frames not scored: no true foot in contact
-    double off_floor_rms = NAN; // both feet, those frames
-    int shift = 0;
-};
-
-Scores score(const std::vector<FeetRow>& est, const std::vector<FeetRow>& truth, double rate_hz)
+FeetRow row_of(double t, const track::Estimate& e)
 {
-    Scores r;
-    const std::size_t n = std::min(est.size(), truth.size());
-    r.shift = static_cast<int>(std::lround(0.5 * rate_hz));  // 10 samples at 20 Hz
-    double se[2][3] = {}, sw[2][3] = {}, off = 0.0;
-    const auto dist2 = [](const FeetRow& a, int fa, const FeetRow& b, int fb) {
-        const double dx = a.x[fa] - b.x[fb], dy = a.y[fa] - b.y[fb];
-        return dx * dx + dy * dy;
-    };
-    bool was_right = true;
-    for (std::size_t t = 0; t < n; ++t) {
-        const FeetRow& e = est[t];
-        const FeetRow& g = truth[t];
-        if (!g.contact[0] && !g.contact[1]) {
-            ++r.off_floor;
-            off += dist2(e, 0, g, 0) + dist2(e, 1, g, 1);
-            continue;
-        }
-        ++r.frames;
-        const bool right = dist2(e, 0, g, 0) + dist2(e, 1, g, 1) <= dist2(e, 0, g, 1) + dist2(e, 1, g, 0);
-        r.labels_ok += right;
-        r.swaps += was_right && !right;
-        was_right = right;
-        for (int f = 0; f < 2; ++f) {
-            r.contact_ok += e.contact[f] == g.contact[f];
-            const double d2 = dist2(e, f, g, f);
-            double best = d2;
-            const long lo = std::max<long>(0, static_cast<long>(t) - r.shift);
-            const long hi = std::min<long>(static_cast<long>(n) - 1, static_cast<long>(t) + r.shift);
-            for (long s = lo; s <= hi; ++s) best = std::min(best, dist2(e, f, truth[static_cast<std::size_t>(s)], f));
-            for (int k : {g.contact[f] ? 1 : 0, 2}) {
-                se[f][k] += d2;
-                sw[f][k] += best;
-                ++r.count[f][k];
-            }
-        }
+    FeetRow r;
+    r.t = t;
+    for (int f = 0; f < 2; ++f) {
+        const track::FootEstimate& k = e.feet[static_cast<std::size_t>(f)];
+        r.x[f] = k.x_m, r.y[f] = k.y_m, r.theta[f] = k.theta_rad, r.contact[f] = k.contact;
     }
-    if (r.off_floor > 0) r.off_floor_rms = std::sqrt(off / (2.0 * static_cast<double>(r.off_floor)));
-    for (int f = 0; f < 2; ++f)
-        for (int k = 0; k < 3; ++k) {
-            const long c = r.count[f][k];
-            r.rms[f][k] = c > 0 ? std::sqrt(se[f][k] / static_cast<double>(c)) : NAN;
-            r.windowed[f][k] = c > 0 ? std::sqrt(sw[f][k] / static_cast<double>(c)) : NAN;
-        }
     return r;
 }
 
-// Table 3.1's rows for one filter, or for two side by side (names over the columns).
-void print_scores(const Scores* s, const char* const* names, int filters)
+// Runs one tracker over the frames: one row per frame (before the first loaded frame the
+// starting pose with contact 0; a skipped frame repeats the last estimate). The smoothed
+// rows: each frame's once the tracker is `lag` past it, the last ones from what came.
+Run run_tracker(const floor::Geometry& g, const Options& o, const track::TrackerKind kind,
+                const std::vector<double>& times, const std::vector<float>& frames)
 {
-    if (s[0].frames == 0) {
-        std::fprintf(stderr, "niw track: no frames to score\n");
-        return;
-    }
-    if (filters == 1) {
-        std::fprintf(stderr, "Foot                  Error (m)  Windowed error (m)   frames\n");
+    std::unique_ptr<track::FeetTracker> tracker;
+    if (kind == track::TrackerKind::stance) {
+        track::StanceConfig c;
+        if (o.lag_s >= 0) c.lag_s = o.lag_s;
+        tracker = std::make_unique<track::StanceTracker>(g, c);
     } else {
-        std::fprintf(stderr, "%-22s", "");
-        for (int k = 0; k < filters; ++k) std::fprintf(stderr, " %-30s", names[k]);
-        std::fprintf(stderr, "\nFoot                 ");
-        for (int k = 0; k < filters; ++k) std::fprintf(stderr, " Error (m)  Windowed error (m) ");
-        std::fprintf(stderr, "  frames\n");
+        track::SirConfig c = o.sir;
+        set_improvements(c, kind == track::TrackerKind::improved, o.particles_given);
+        if (kind == o.kind) c = o.sir;  // the selected filter keeps every option given
+        tracker = std::make_unique<track::SirTracker>(g, c, o.init);
     }
-    const char* kind[3] = {"no contact", "contact", "all"};
-    for (int k = 0; k < 3; ++k) {
-        for (int row = 0; row < 3; ++row) {  // right, left, average
-            static const char* const who[3] = {"Right", "Left", "Average"};
-            char label[32];
-            std::snprintf(label, sizeof label, "%s (%s)", who[row], kind[k]);
-            std::fprintf(stderr, "%-21s", label);
-            for (int m = 0; m < filters; ++m) {
-                const double e = row == 2 ? (s[m].rms[1][k] + s[m].rms[0][k]) / 2.0 : s[m].rms[row == 0 ? 1 : 0][k];
-                const double w =
-                    row == 2 ? (s[m].windowed[1][k] + s[m].windowed[0][k]) / 2.0 : s[m].windowed[row == 0 ? 1 : 0][k];
-                std::fprintf(stderr, " %9.4f  %18.4f ", e, w);
-            }
-            if (row < 2) std::fprintf(stderr, "  %6ld", s[0].count[row == 0 ? 1 : 0][k]);
-            std::fprintf(stderr, "\n");
-        }
-    }
-    const double n = static_cast<double>(s[0].frames);
-    std::fprintf(stderr, "left/right labels right in");
-    for (int m = 0; m < filters; ++m)
-        std::fprintf(stderr, "%s %.1f%% of frames (%ld of %ld), swapped %ld times%s", m ? " |" : "",
-                     100.0 * s[m].labels_ok / n, s[m].labels_ok, s[m].frames, s[m].swaps,
-                     filters > 1 ? (m ? " improved" : " faithful") : "");
-    std::fprintf(stderr, "\ncontact state right in");
-    for (int m = 0; m < filters; ++m)
-        std::fprintf(stderr, "%s %.1f%% of foot-frames (%ld of %ld)%s", m ? " |" : "", 100.0 * s[m].contact_ok / (2.0 * n),
-                     s[m].contact_ok, 2 * s[m].frames, filters > 1 ? (m ? " improved" : " faithful") : "");
-    std::fprintf(stderr, "\n(windowed: best match within +-%d samples; scored: the %ld frames with a foot on the floor",
-                 s[0].shift, s[0].frames);
-    if (s[0].off_floor > 0) {
-        std::fprintf(stderr, "; not scored: %ld frames with the walker off the floor, error there", s[0].off_floor);
-        for (int m = 0; m < filters; ++m) std::fprintf(stderr, "%s %.2f m", m ? " |" : "", s[m].off_floor_rms);
-    }
-    std::fprintf(stderr, ")\n");
-}
-
-// Seed Figure 3.7: each foot's x and y over time, estimated against true, the true contact
-// domains shaded; drawn by gnuplot (pngcairo) into `path`. One or two estimates.
-void plot(const std::string& path, const std::vector<FeetRow>& truth, const std::vector<FeetRow>* const* est,
-          const char* const* names, int filters, const Scores* s)
-{
-    std::string g = "set terminal pngcairo size 1400,800 font 'sans,10'\nset output '" + path + "'\n$d << EOD\n";
-    double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
-    const std::size_t n = truth.size();
-    for (std::size_t t = 0; t < n; ++t) {
-        append_number(g, truth[t].t, 4);
-        for (int f = 0; f < 2; ++f) {
-            for (double v : {truth[t].x[f], truth[t].y[f], truth[t].contact[f] ? 1.0 : 0.0}) g += ' ', append_number(g, v, 4);
-            lo[0] = std::min(lo[0], truth[t].x[f]), hi[0] = std::max(hi[0], truth[t].x[f]);
-            lo[1] = std::min(lo[1], truth[t].y[f]), hi[1] = std::max(hi[1], truth[t].y[f]);
-        }
-        for (int m = 0; m < filters; ++m)
-            for (int f = 0; f < 2; ++f)
-                for (double v : {(*est[m])[t].x[f], (*est[m])[t].y[f]}) g += ' ', append_number(g, v, 4);
-        g += '\n';
-    }
-    g += "EOD\n";
-    const double dt = n > 1 ? (truth.back().t - truth.front().t) / static_cast<double>(n - 1) : 0.05;
-    char buf[512];
-    std::snprintf(buf, sizeof buf,
-                  "set multiplot layout 2,2 title 'niw track: estimated against true feet, as seed Figure 3.7 (shaded: "
-                  "the true foot in contact; in the key: average RMS error over the frames with a foot on the floor)'\n"
-                  "set xrange [%.3f:%.3f]\n",
-                  n ? truth.front().t : 0.0, n ? truth.back().t : 1.0);
-    g += buf;
-    g += "set style fill transparent solid 0.18 noborder\nset key top left box opaque\nset grid\nset xlabel 'time (s)'\n";
-    static const char* const colour[2] = {"#d62728", "#1f77b4"};
-    for (int f = 0; f < 2; ++f)
-        for (int axis = 0; axis < 2; ++axis) {
-            const double a = lo[axis] - 0.3, b = hi[axis] + 0.3;
-            std::snprintf(buf, sizeof buf, "set title '%s foot, %s'\nset ylabel '%s (m)'\nset yrange [%.3f:%.3f]\n",
-                          f == 0 ? "left" : "right", axis == 0 ? "x" : "y", axis == 0 ? "x" : "y", a, b);
-            g += buf;
-            const int tc = 2 + 3 * f + axis, cc = 4 + 3 * f;  // columns of truth and contact
-            std::snprintf(buf, sizeof buf,
-                          "plot $d using 1:(%.3f):($1-%.5f):($1+%.5f):(%.3f):($%d>0?%.3f:%.3f) with boxxyerror lc rgb "
-                          "'grey' notitle, $d using 1:%d with lines lw 2 lc rgb 'black' title 'true'",
-                          a, dt / 2, dt / 2, a, cc, b, a, tc);
-            g += buf;
-            for (int m = 0; m < filters; ++m) {
-                const int ec = 8 + 4 * m + 2 * f + axis;
-                std::snprintf(buf, sizeof buf, ", $d using 1:%d with lines lw 1.5 lc rgb '%s' title '%s: %.2f m'", ec,
-                              colour[m], names[m], (s[m].rms[0][2] + s[m].rms[1][2]) / 2.0);
-                g += buf;
-            }
-            g += '\n';
-        }
-    g += "unset multiplot\n";
-    std::FILE* p = popen("gnuplot 2>&1", "w");
-    if (!p) throw std::runtime_error("--plot: cannot run gnuplot: " + std::string(std::strerror(errno)));
-    std::fwrite(g.data(), 1, g.size(), p);
-    const int status = pclose(p);
-    if (status != 0) throw std::runtime_error("--plot: gnuplot failed drawing '" + path + "' (is gnuplot installed?)");
-}
-
-// Runs one filter over the frames: one row per frame (before the first loaded frame the
-// starting pose with contact 0; a skipped frame repeats the last estimate).
-std::vector<FeetRow> run_filter(const floor::Geometry& g, const track::SirConfig& c, const track::InitialPose& init,
-                                const std::vector<double>& times, const std::vector<float>& frames, long& skipped)
-{
-    track::SirTracker tracker(g, c, init);
     const std::size_t m = static_cast<std::size_t>(g.sensors());
     track::Estimate current;
+    const track::InitialPose& init = o.init;
     for (int f = 0; f < 2; ++f) {
         const double side = f == 0 ? 1.0 : -1.0, half = init.stance_m / 2.0;
-        current.feet[f] = {init.x_m - side * std::sin(init.theta_rad) * half,
-                           init.y_m + side * std::cos(init.theta_rad) * half, init.theta_rad, false};
+        current.feet[static_cast<std::size_t>(f)] = {init.x_m - side * std::sin(init.theta_rad) * half,
+                                                     init.y_m + side * std::cos(init.theta_rad) * half, init.theta_rad, false};
     }
-    std::vector<FeetRow> est;
-    est.reserve(times.size());
-    skipped = 0;
+    Run run;
+    run.causal.reserve(times.size());
+    const auto* stance = dynamic_cast<const track::StanceTracker*>(tracker.get());
+    std::size_t next_smoothed = 0;  // the next frame whose smoothed row is due
     for (std::size_t n = 0; n < times.size(); ++n) {
-        const track::FrameStatus s = tracker.update(times[n], std::span<const float>(frames.data() + n * m, m));
-        if (s == track::FrameStatus::ok) current = tracker.estimate();
-        else if (s != track::FrameStatus::waiting) ++skipped;
-        FeetRow r;
-        r.t = times[n];
-        for (int f = 0; f < 2; ++f) {
-            const track::FootEstimate& e = current.feet[f];
-            r.x[f] = e.x_m, r.y[f] = e.y_m, r.theta[f] = e.theta_rad, r.contact[f] = e.contact;
-        }
-        est.push_back(r);
+        const track::FrameStatus s = tracker->update(times[n], std::span<const float>(frames.data() + n * m, m));
+        if (s == track::FrameStatus::ok) current = tracker->estimate();
+        else if (s != track::FrameStatus::waiting) ++run.skipped;
+        run.causal.push_back(row_of(times[n], current));
+        if (!stance) continue;
+        track::Estimate e;
+        double t = 0;
+        if (!tracker->smoothed(e, t)) continue;
+        // Frames before the smoother had any (the walker not on the floor yet): as causal.
+        while (next_smoothed <= n && times[next_smoothed] < t - 1e-9) run.smoothed.push_back(run.causal[next_smoothed++]);
+        if (next_smoothed <= n && std::fabs(times[next_smoothed] - t) <= 1e-9) run.smoothed.push_back(row_of(t, e)), ++next_smoothed;
     }
-    return est;
+    if (stance) {  // the stream's last frames: smoothed with what there is
+        for (; next_smoothed < times.size(); ++next_smoothed) {
+            track::Estimate e;
+            double t = 0;
+            const long back = static_cast<long>(times.size() - 1 - next_smoothed);
+            if (stance->smoothed_back(back, e, t)) run.smoothed.push_back(row_of(times[next_smoothed], e));
+            else run.smoothed.push_back(run.causal[next_smoothed]);
+        }
+    }
+    return run;
 }
 
 }  // namespace
@@ -504,7 +413,6 @@ int track(int argc, char** argv)
         }
     }
 
-    const track::InitialPose init = o.init;
     const std::size_t m = static_cast<std::size_t>(g.sensors());
     std::vector<double> times, row(m + 1);
     std::vector<float> frames;
@@ -531,8 +439,9 @@ int track(int argc, char** argv)
     if (!o.truth.empty() && truth.size() != times.size())
         throw UsageError{o.truth + ": " + std::to_string(truth.size()) + " rows for " + std::to_string(times.size()) + " frames"};
 
-    long skipped = 0;
-    const std::vector<FeetRow> est = run_filter(g, run.sir, init, times, frames, skipped);
+    const Run main_run = run_tracker(g, run, o.kind, times, frames);
+    const std::vector<FeetRow>& est = o.smoothed ? main_run.smoothed : main_run.causal;
+    const long skipped = main_run.skipped;
     std::FILE* out = open_output(o.out);
     FileCloser close_out{out};
     std::string line = "t,left_x,left_y,left_theta,left_contact,right_x,right_y,right_theta,right_contact\n";
@@ -558,32 +467,39 @@ int track(int argc, char** argv)
         throw std::runtime_error("cannot write '" + (o.out.empty() ? std::string("-") : o.out) + "': " + std::strerror(errno));
     const double t_first = times.empty() ? 0.0 : times.front(), t_last = times.empty() ? 0.0 : times.back();
     const double rate = times.size() > 1 && t_last > t_first ? (times.size() - 1) / (t_last - t_first) : 20.0;
-    const bool improved = any_improvement(o.sir);
+    const bool stance = o.kind == track::TrackerKind::stance;
+    const bool improved = !stance && any_improvement(o.sir);
     std::string without;
     for (const std::string& name : o.without) without += (without.empty() ? " without " : ", ") + name;
-    std::fprintf(stderr, "niw track: frames %zu, skipped %ld, particles %d, seed %llu%s%s\n", est.size(), skipped,
-                 o.sir.particles, static_cast<unsigned long long>(o.sir.seed), improved ? ", improved" : "",
-                 without.c_str());
+    if (stance)
+        std::fprintf(stderr, "niw track: frames %zu, skipped %ld, stance tracker%s, lag %g s\n", est.size(), skipped,
+                     o.smoothed ? " (smoothed)" : "", o.lag_s >= 0 ? o.lag_s : track::StanceConfig{}.lag_s);
+    else
+        std::fprintf(stderr, "niw track: frames %zu, skipped %ld, particles %d, seed %llu%s%s\n", est.size(), skipped,
+                     o.sir.particles, static_cast<unsigned long long>(o.sir.seed), improved ? ", improved" : "",
+                     without.c_str());
     if (!o.truth.empty()) {
+        const char* const selected = stance ? (o.smoothed ? "stance smoothed" : "stance") : improved ? "improved" : "faithful";
         if (!o.compare) {
             const Scores s = score(est, truth, rate);
             print_scores(&s, nullptr, 1);
+            const char* const names[1] = {selected};
+            print_targets(&s, names, 1);
             const std::vector<FeetRow>* e[1] = {&est};
-            const char* const names[1] = {improved ? "improved" : "faithful"};
             if (!o.plot.empty()) plot(o.plot, truth, e, names, 1, &s);
         } else {
-            // The other filter: the same options with the improvements off, or all on.
-            track::SirConfig faithful = run.sir, better = run.sir;
-            set_improvements(faithful, false, o.particles_given);
-            set_improvements(better, true, o.particles_given);
-            long other_skipped = 0;
-            const std::vector<FeetRow> other = run_filter(g, improved ? faithful : better, init, times, frames, other_skipped);
-            const Scores s[2] = {score(improved ? other : est, truth, rate), score(improved ? est : other, truth, rate)};
-            const char* const names[2] = {"faithful (Table 3.2)", "improved"};
-            print_scores(s, names, 2);
-            const std::vector<FeetRow>* e[2] = {improved ? &other : &est, improved ? &est : &other};
-            const char* const short_names[2] = {"faithful", "improved"};
-            if (!o.plot.empty()) plot(o.plot, truth, e, short_names, 2, s);
+            // Every tracker side by side; the selected one's run is reused.
+            const auto runs_of = [&](track::TrackerKind k) { return k == o.kind ? main_run : run_tracker(g, run, k, times, frames); };
+            const Run st = runs_of(track::TrackerKind::stance), faithful = runs_of(track::TrackerKind::seed),
+                      better = runs_of(track::TrackerKind::improved);
+            const std::vector<FeetRow>* e[4] = {&faithful.causal, &better.causal, &st.causal, &st.smoothed};
+            const Scores s[4] = {score(*e[0], truth, rate), score(*e[1], truth, rate), score(*e[2], truth, rate),
+                                 score(*e[3], truth, rate)};
+            const char* const names[4] = {"faithful (Table 3.2)", "improved", "stance", "stance smoothed"};
+            print_scores(s, names, 4);
+            print_targets(s, names, 4);
+            const char* const short_names[4] = {"faithful", "improved", "stance", "stance smoothed"};
+            if (!o.plot.empty()) plot(o.plot, truth, e, short_names, 4, s);
         }
     }
     return 0;

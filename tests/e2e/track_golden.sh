@@ -7,7 +7,7 @@ set -uo pipefail
 . "$(dirname "$0")/lib/common.sh"
 trap '[ -n "${KEEP:-}" ] || rm -rf "$work"' EXIT
 data=$top/tests/e2e/data/track_golden
-seed_flag=
+seed_flag=--seed-filter
 n=0
 while IFS='|' read -r input opts sum; do
   args=${opts/SEED/$seed_flag}

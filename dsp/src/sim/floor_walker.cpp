@@ -9,7 +9,7 @@
 #include <string>
 
 #include "floor_random.hpp"
-#include "gait_curves.hpp"
+#include "niw/util/curves.hpp"
 #include "niw/sim/floor_walker.hpp"
 
 namespace niw::sim {

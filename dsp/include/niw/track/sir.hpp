@@ -29,6 +29,7 @@
 #include <Eigen/Dense>
 
 #include "niw/floor/geometry.hpp"
+#include "niw/track/tracker.hpp"
 
 namespace niw::track {
 
@@ -278,21 +279,8 @@ struct InitialPose {
     double stance_m = 0.2;
 };
 
-struct FootEstimate {
-    double x_m = 0.0, y_m = 0.0, theta_rad = 0.0;
-    bool contact = false;
-};
 
-struct Estimate {
-    std::array<FootEstimate, 2> feet;  // 0 left, 1 right
-    double likelihood = 0.0;           // S of the MAP particle
-    bool tracking = false;             // false until the first frame with force
-};
-
-enum class FrameStatus { ok, waiting, bad_width, not_finite, time_backwards };
-const char* describe(FrameStatus s);
-
-class SirTracker {
+class SirTracker final : public FeetTracker {
 public:
     // Throws std::invalid_argument for a bad config or geometry.
     explicit SirTracker(const floor::Geometry& g, const SirConfig& c = {}, const InitialPose& init = {});
@@ -300,10 +288,10 @@ public:
     // One SIR step on a force frame at time t_s (g.sensors() values, CONTRACTS.md order).
     // A frame of the wrong width, with a non-finite value or a time not after the last
     // frame's is skipped: the estimate stays and the status says why. Allocates nothing.
-    FrameStatus update(double t_s, std::span<const float> frame);
+    FrameStatus update(double t_s, std::span<const float> frame) override;
 
-    const Estimate& estimate() const { return estimate_; }
-    void reset();  // back to the state before the first frame, same seed
+    const Estimate& estimate() const override { return estimate_; }
+    void reset() override;  // back to the state before the first frame, same seed
 
     // The particle cloud (for display): 18 x N continuous states, columns
     // [x y th | dx dy dth | dx' dy' dth'] left then right; and the contact pairs.

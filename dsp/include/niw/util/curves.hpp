@@ -1,10 +1,11 @@
-// The curves a step is made of: the simulator's walker moves by them (floor_walker.cpp)
-// and the tracker's gait model assumes them (track/sir_gait.cpp), so both use these.
+// Generic movement curves (smoothstep, minimum jerk) shared by the floor simulator's walker
+// (dsp/src/sim/floor_walker.cpp) and the trackers (dsp/src/track): plain maths with no
+// model of gait in it, so neither side's assumptions leak into the other through here.
 #pragma once
 
 #include <algorithm>
 
-namespace niw::gait_curves {
+namespace niw::curves {
 
 // 0 below a, 1 above b, the cubic Hermite step between.
 inline double smoothstep(double a, double b, double x)
@@ -28,4 +29,9 @@ inline double min_jerk_acc(double u)
     return u * (60.0 + u * (-180.0 + 120.0 * u));
 }
 
-}  // namespace niw::gait_curves
+}  // namespace niw::curves
+
+// The name the simulator's walker has used for them.
+namespace niw {
+namespace gait_curves = curves;
+}
