@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 # Writes patches/aggregator.pd: the aggregator of seed section 1, here its feet tracker
 # (seed section 3): force frames in over OSC -> [niw/floor] -> [niw/feet] -> /niw/foot
-# out, with the feet and the particle cloud drawn on a pressure map. Edit this file, run
+# out, with the feet and the tracker's labellings (or an SIR filter's particles) drawn on a pressure map. Edit this file, run
 # it, commit both.
 #   /usr/bin/python3 patches/gen/aggregator.py
 import os
@@ -108,7 +108,7 @@ for side, k in (("left", 0), ("right", 1)):
 m = Canvas("#N canvas 30 30 1000 760 12;")
 m.text(10, 10, "aggregator.pd - the aggregator's feet tracker (seed sections 1 and 3): force "
        "frames as /niw/floor/frame over OSC (from the sensors or the simulator \\, or forwarded by "
-       "floor-server.pd) -> [niw/floor] (filters) -> [niw/feet] (the SIR particle filter) -> "
+       "floor-server.pd) -> [niw/floor] (filters) -> [niw/feet] (the stance tracker) -> "
        "/niw/foot left|right x y theta contact to the clients \\, every frame", 130)
 m.text(10, 75, "Headless: pd -nogui -nosound -open aggregator.pd [-send \"aggregator-listen "
        "9101\"] ... \\, or as an abstraction: [aggregator LISTEN CLIENT-PORT] (0 = default). "
@@ -118,7 +118,7 @@ for name, what in [
         ("aggregator-listen PORT", "UDP port for /niw/floor/frame (default 9001)"),
         ("aggregator-clients HOST PORT", "where /niw/foot goes (default localhost 9002)"),
         ("aggregator-rate HZ", "the frame rate for the filters and the tracker (default 100)"),
-        ("aggregator-tracker MESSAGE", "a setting for [niw/feet]: particles 2000 \\, improved 0 \\, seed 7 ..."),
+        ("aggregator-tracker MESSAGE", "a setting for [niw/feet]: lag 0.3 \\, tracker improved \\, particles 2000 ..."),
         ("aggregator-filter MESSAGE", "a setting for [niw/floor]: median 5 \\, lowpass 20 \\, tare ..."),
         ("aggregator-merge MESSAGE", "a setting for [niw/merge]: distance 0.25 \\, reach 0.35 \\, stale 0.1 \\, status ..."),
         ("aggregator-status bang", "one status line on the console now"),
@@ -162,8 +162,8 @@ sfr = m.obj(X + 320, Y + 360, "s \\$0-frame")
 sfs = m.obj(X + 320, Y + 385, "s \\$0-floor-status")
 rtr = m.obj(X + 150, Y + 375, "r aggregator-tracker")
 rfi = m.obj(X + 150, Y + 400, "r \\$0-feet-in")
-ft = m.obj(X, Y + 430, "niw/feet 1000 1")
-m.text(X + 140, Y + 430, "1000 particles \\, the improved filter", 30)
+ft = m.obj(X, Y + 430, "niw/feet 1000")
+m.text(X + 140, Y + 430, "the stance tracker (1000 particles if set to an SIR filter)", 30)
 sfe = m.obj(X, Y + 465, "s \\$0-feet")
 ro = m.obj(X, Y + 490, "route left right")
 pl = m.obj(X, Y + 520, "list prepend left")

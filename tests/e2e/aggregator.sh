@@ -2,9 +2,9 @@
 # The aggregator's feet tracker end to end, real parts only: `niw sim floor` streams a walk
 # as /niw/floor/frame over UDP into the real pd running patches/floor-server.pd, which
 # passes the frames on (with its contacts) to a second pd running patches/aggregator.pd:
-# [niw/floor] -> [niw/feet 1000 1] -> /niw/foot to oscdump (liblo-tools). Every frame gives
-# a left and a right /niw/foot, the same feet as `niw track --filter --improved
-# --particles 1000` computes offline from the same frames; bad packets sent straight to the
+# [niw/floor] -> [niw/feet 1000] (the stance tracker) -> /niw/foot to oscdump (liblo-tools). Every frame gives
+# a left and a right /niw/foot, the same feet as `niw track --filter` (its default, the
+# stance tracker) computes offline from the same frames; bad packets sent straight to the
 # aggregator are counted, never crash it, and the stream goes on; with motion capture
 # markers arriving too, [niw/fuse] gives each foot fused from both.
 set -u
@@ -38,7 +38,7 @@ check "the tracker is tracking" grep -q "aggregator: .* tracking 1" "$work/agg.t
 sleep 0.3
 cp "$work/feet.txt" "$work/feet1.txt"
 
-"$niw" track "$work/frames.csv" --filter --improved --particles 1000 --seed 1 -o "$work/offline.csv" \
+"$niw" track "$work/frames.csv" --filter -o "$work/offline.csv" \
   --truth "$work/truth.csv" 2> "$work/table.txt"
 check "niw track --filter runs on the same frames" test $? -eq 0
 sed 's/^/    /' "$work/table.txt"
@@ -110,7 +110,7 @@ sleep 0.3
 # A new stream after a pause is a new walker: the filters and the tracker start afresh
 # (without that the old walker's loads and cloud carried over, and the feet stayed metres
 # off for seconds), so they track it as well as `niw track` does on that stream alone.
-"$niw" track "$work/frames3.csv" --filter --improved --particles 1000 --seed 1 -o "$work/offline3.csv" 2>/dev/null
+"$niw" track "$work/frames3.csv" --filter -o "$work/offline3.csv" 2>/dev/null
 "$py" - "$work" <<'EOF3' || { fails=$((fails + 1)); failed_checks+="FAIL the new walker's feet (above)"$'\n'; }
 import csv, math, sys
 work = sys.argv[1]

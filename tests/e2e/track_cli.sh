@@ -12,14 +12,14 @@ trap '[ -n "${KEEP:-}" ] || rm -rf "$work"' EXIT
 "$niw" track --help >"$work/help.txt" 2>&1
 check "--help exits 0" test $? -eq 0
 check "--help shows usage" grep -q "^usage: niw track" "$work/help.txt"
-for opt in -o --truth --particles --seed; do
+for opt in -o --truth --particles --seed --seed-filter --tracker --smoothed --lag; do
   check "--help describes $opt" grep -q -- "^  $opt " "$work/help.txt"
 done
 check "niw --help lists track" sh -c "'$niw' --help | grep -q '^  niw track '"
 
 "$niw" sim floor --script cross --rate 20 --seconds 10 --noise 0.57 --seed 1 \
   -o "$work/frames.csv" --truth "$work/truth.csv" 2>/dev/null
-"$niw" track "$work/frames.csv" --truth "$work/truth.csv" -o "$work/feet.csv" 2>"$work/table.txt"
+"$niw" track "$work/frames.csv" --seed-filter --truth "$work/truth.csv" -o "$work/feet.csv" 2>"$work/table.txt"
 check "track exits 0" test $? -eq 0
 cat "$work/table.txt"
 check "one row per frame" test "$(wc -l <"$work/feet.csv")" -eq "$(wc -l <"$work/frames.csv")"
@@ -55,7 +55,7 @@ PY
 check "--improved exits 0" test $? -eq 0
 check "--improved: one row per frame" test "$(wc -l <"$work/feet_i.csv")" -eq "$(wc -l <"$work/frames.csv")"
 check "--improved differs from the faithful filter" sh -c "! cmp -s '$work/feet.csv' '$work/feet_i.csv'"
-"$niw" track "$work/frames.csv" --truth "$work/truth.csv" --compare -o "$work/feet_c.csv" 2>"$work/table_c.txt"
+"$niw" track "$work/frames.csv" --seed-filter --truth "$work/truth.csv" --compare -o "$work/feet_c.csv" 2>"$work/table_c.txt"
 check "--compare exits 0" test $? -eq 0
 cat "$work/table_c.txt"
 check "--compare writes the selected (faithful) filter's CSV" cmp -s "$work/feet.csv" "$work/feet_c.csv"
@@ -72,11 +72,11 @@ assert all(math.isfinite(v) for v in (f, i, cf, ci)), (f, i, cf, ci)
 assert abs(cf - f) < 1e-9 and abs(ci - i) < 1e-9, (f, i, cf, ci)
 assert i < 0.7 and i < f / 2, (f, i)
 PY
-"$niw" track "$work/frames.csv" -o "$work/feet2.csv" 2>/dev/null
+"$niw" track "$work/frames.csv" --seed-filter -o "$work/feet2.csv" 2>/dev/null
 check "seeded runs identical" cmp -s "$work/feet.csv" "$work/feet2.csv"
-"$niw" track "$work/frames.csv" --seed 2 -o "$work/feet3.csv" 2>/dev/null
+"$niw" track "$work/frames.csv" --seed-filter --seed 2 -o "$work/feet3.csv" 2>/dev/null
 check "another seed differs" sh -c "! cmp -s '$work/feet.csv' '$work/feet3.csv'"
-"$niw" track - <"$work/frames.csv" >"$work/feet4.csv" 2>/dev/null
+"$niw" track --seed-filter - <"$work/frames.csv" >"$work/feet4.csv" 2>/dev/null
 check "stdin and stdout" cmp -s "$work/feet.csv" "$work/feet4.csv"
 
 # Only frames with the walker on the floor are scored; the rest are counted apart.
@@ -85,9 +85,32 @@ check "label swaps counted" grep -q "swapped [0-9]* times" "$work/table.txt"
 # --plot: seed Figure 3.7 as a PNG (gnuplot); --filter: the data server's filters first.
 "$niw" track "$work/frames.csv" --truth "$work/truth.csv" --compare --plot "$work/fig.png" -o /dev/null 2>/dev/null
 check "--plot writes a PNG" sh -c "head -c 8 '$work/fig.png' | od -An -tx1 | grep -q '89 50 4e 47 0d 0a 1a 0a'"
-"$niw" track "$work/frames.csv" --filter -o "$work/feet_f.csv" 2>/dev/null
+"$niw" track "$work/frames.csv" --seed-filter --filter -o "$work/feet_f.csv" 2>/dev/null
 check "--filter: one row per frame, other feet than unfiltered" \
   sh -c "test \$(wc -l <'$work/feet_f.csv') -eq \$(wc -l <'$work/frames.csv') && ! cmp -s '$work/feet.csv' '$work/feet_f.csv'"
+
+# The default: the stance tracker (docs/tracking.md), its smoother, and the side-by-side
+# table. On this walk (20 Hz, sim seed 1) it measured all-frames average RMS 0.34 m causal
+# (the faithful filter 1.29 m): guarded below half the faithful figure, not the targets.
+"$niw" track "$work/frames.csv" --truth "$work/truth.csv" -o "$work/feet_s.csv" 2>"$work/table_s.txt"
+check "default: the stance tracker, one row per frame" sh -c "grep -q 'stance tracker' '$work/table_s.txt' && test \$(wc -l <'$work/feet_s.csv') -eq \$(wc -l <'$work/frames.csv')"
+check "default: a targets line" grep -q "^targets stance: rms_contact [0-9.]* m, rms_all [0-9.]* m, wrong_labels_from_second_footfall [0-9]*, contact_state [0-9.]*%, off_floor_with_load 0, frames [0-9]*" "$work/table_s.txt"
+"$niw" track "$work/frames.csv" --smoothed --truth "$work/truth.csv" -o "$work/feet_sm.csv" 2>"$work/table_sm.txt"
+check "--smoothed: same header, one row per frame" sh -c "head -1 '$work/feet_sm.csv' | grep -qx 't,left_x,left_y,left_theta,left_contact,right_x,right_y,right_theta,right_contact' && test \$(wc -l <'$work/feet_sm.csv') -eq \$(wc -l <'$work/frames.csv')"
+check "--smoothed: the same times as the frames" bash -c "cut -d, -f1 '$work/feet_s.csv' | cmp -s - <(cut -d, -f1 '$work/feet_sm.csv')"
+"$niw" track "$work/frames.csv" --smoothed --lag 0.2 -o "$work/feet_lag.csv" 2>/dev/null
+check "--lag: another lag, other feet" sh -c "! cmp -s '$work/feet_sm.csv' '$work/feet_lag.csv'"
+check "stance beats the faithful filter, smoothed beats causal (all frames)" /usr/bin/python3 - "$work/table.txt" "$work/table_s.txt" "$work/table_sm.txt" <<'PY'
+import sys
+def avg_all(path):
+    for line in open(path):
+        if line.startswith('Average (all)'):
+            return float(line.split(')', 1)[1].split()[0])
+f, s, m = (avg_all(p) for p in sys.argv[1:4])
+print(f"faithful {f:.3f} m, stance {s:.3f} m, smoothed {m:.3f} m")
+assert s < f / 2 and m < s, (f, s, m)
+PY
+check "--compare prints the stance tracker's columns too" grep -q "stance smoothed" "$work/table_c.txt"
 
 # --without: one improvement off, named in the summary, other feet
 "$niw" track "$work/frames.csv" --improved --particles 500 -o "$work/imp.csv" 2>/dev/null
@@ -116,8 +139,12 @@ bad "--compare without --truth" "$work/frames.csv" --compare
 bad "--plot without --truth" "$work/frames.csv" --plot "$work/x.png"
 bad "--without an unknown improvement" "$work/frames.csv" --improved --without bogus
 bad "--without before --improved" "$work/frames.csv" --without mean
+bad "an SIR option with the stance tracker" "$work/frames.csv" --particles 100
+bad "--smoothed with an SIR filter" "$work/frames.csv" --seed-filter --smoothed
+bad "--lag out of range" "$work/frames.csv" --lag 3
+bad "unknown tracker" "$work/frames.csv" --tracker bogus
 { head -1 "$work/frames.csv"; sed -n 30p "$work/frames.csv"; sed -n 20p "$work/frames.csv"; sed -n 31p "$work/frames.csv"; } >"$work/back.csv"
-"$niw" track "$work/back.csv" -o "$work/back_out.csv" 2>"$work/err.txt"
+"$niw" track "$work/back.csv" --seed-filter -o "$work/back_out.csv" 2>"$work/err.txt"
 check "time going backwards: exit 0, frame skipped" sh -c "test \$? -eq 0 && grep -q 'skipped 1' '$work/err.txt'"
 check "time going backwards: one row per frame" test "$(wc -l <"$work/back_out.csv")" -eq 4
 

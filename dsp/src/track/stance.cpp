@@ -77,7 +77,8 @@ void StanceTracker::reset()
     }
     last_t_ = empty_since_ = swing_mean_s_ = 0;
     walker_since_ = -1e300;
-    swings_seen_ = 0;
+    swings_seen_ = strides_seen_ = 0;
+    stride_ratio_ = 0;
     started_ = false;
     empty_ = true;
 }
@@ -271,14 +272,38 @@ void StanceTracker::branch(int slot)
     std::fprintf(stderr, "\n");
 #endif
     prune();
-    // The walker's swing time, from the best labelling's step into this stance.
+    // The walker's swing time and stride, from the best labelling's step into this stance:
+    // how long the foot was in the air, and how far it went of the mirrored step the causal
+    // estimate carries a foot towards (walking: about all of it; stopping: half).
     const Hypothesis& best = hyp_[0];
-    const int prev = last_stance_of(best, best.foot[static_cast<std::size_t>(slot)], t, slot);
+    const int f = best.foot[static_cast<std::size_t>(slot)];
+    const int prev = last_stance_of(best, f, t, slot);
     if (prev >= 0) {
-        const double gap = t - stances_[static_cast<std::size_t>(prev)].t_end;
+        const Stance& p = stances_[static_cast<std::size_t>(prev)];
+        const double gap = t - p.t_end;
         if (gap > 0.1 && gap < 1.0) {
             swing_mean_s_ = swings_seen_ == 0 ? gap : 0.8 * swing_mean_s_ + 0.2 * gap;
             ++swings_seen_;
+            int other = -1;
+            for (int k = 0; k < kStances; ++k) {
+                const Stance& o = stances_[static_cast<std::size_t>(k)];
+                if (o.live && k != slot && best.foot[static_cast<std::size_t>(k)] != f && o.rolled) other = k;
+            }
+            if (other >= 0) {
+                const Stance& o = stances_[static_cast<std::size_t>(other)];
+                const double r = std::max(o.roll_m, 1e-9);
+                const double ux = (o.far.x_m - o.first.x_m) / r, uy = (o.far.y_m - o.first.y_m) / r;
+                const double qx = o.first.x_m + config_.heel_to_mid_m * ux, qy = o.first.y_m + config_.heel_to_mid_m * uy;
+                const double px = p.first.x_m + (p.rolled ? config_.heel_to_mid_m * (p.far.x_m - p.first.x_m) / p.roll_m : 0.0);
+                const double py = p.first.y_m + (p.rolled ? config_.heel_to_mid_m * (p.far.y_m - p.first.y_m) / p.roll_m : 0.0);
+                const double along = (qx - px) * ux + (qy - py) * uy;
+                const double went = (s.first.x_m + config_.heel_to_mid_m * ux - px) * ux + (s.first.y_m + config_.heel_to_mid_m * uy - py) * uy;
+                if (along > 0.1) {
+                    const double ratio = std::clamp(went / (2 * along), 0.0, 1.3);
+                    stride_ratio_ = strides_seen_ == 0 ? ratio : 0.7 * stride_ratio_ + 0.3 * ratio;
+                    ++strides_seen_;
+                }
+            }
         }
     }
 }

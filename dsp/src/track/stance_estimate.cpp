@@ -103,7 +103,7 @@ StanceTracker::FootState StanceTracker::foot_at(const Hypothesis& h, int foot, d
     const double thq = midpoint_heading(qs, h, smooth, r.cop[static_cast<std::size_t>(other)], t - qs.t_start, q);
     const double ux = std::cos(thq), uy = std::sin(thq);
     const double along = (q.x_m - p0.x_m) * ux + (q.y_m - p0.y_m) * uy;
-    const double reach = 2 * along * config_.swing_reach;
+    const double reach = 2 * along * (strides_seen_ >= 2 ? stride_ratio_ : config_.swing_reach);
     const double swing = swings_seen_ >= 2 ? swing_mean_s_ : config_.swing_time_s;
     const double u = curves::min_jerk((t - p.t_end) / swing);
     out.p = {p0.x_m + u * reach * ux, p0.y_m + u * reach * uy};

@@ -168,7 +168,8 @@ private:
     long frames_ = 0;
     Estimate estimate_;
     double last_t_ = 0, empty_since_ = 0, swing_mean_s_ = 0, walker_since_ = -1e300;
-    int swings_seen_ = 0;
+    int swings_seen_ = 0, strides_seen_ = 0;
+    double stride_ratio_ = 0;
     bool started_ = false, empty_ = true;
 };
 
