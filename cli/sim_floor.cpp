@@ -28,6 +28,7 @@
 #include "niw/io/text.hpp"
 #include "niw/sim/floor_walker.hpp"
 #include "niw/sim/mocap.hpp"
+#include "niw/sim/scenario.hpp"
 #include "verbs.hpp"
 
 namespace niw::cli {
@@ -78,6 +79,39 @@ Navigation (seed 2.1; `niw navigate`), feet facing +x 0.2 m apart, steps 0.4 s i
   slider       every 8 s: standing at x = 1.07, the right foot lands on the zoom slider
                (the last column) at y = 0.45, slides up to y = 1.35 in 1.5 s, comes back
   (--at X,Y moves them.)
+Scenario suite (docs/tracking-scenarios.md), standing on the floor unless said:
+  spin-90      every ~6 s: stand 1.5 s, turn 90 degrees left on the spot in 2 steps,
+               stand 1.5 s, turn back in 1 step
+  spin-180     the same with 180 degrees in 4 steps and back in 3
+  side-step    side steps 0.45 m left, 0.9 m right, 0.45 m left, 1 s standing between
+  backward     from x = 1.3: 0.8 m backwards, stand 1 s, 0.8 m forwards, stand 1 s
+  stop-and-stand  walk in from off the floor to the middle, stand 5 s, walk on out,
+               turn round off the floor; repeated
+  step-in-place   stand 1 s, 8 steps on the spot, stand 1 s; repeated
+  anywhere     stand 3 s at a place and heading drawn from --seed (or --at), 4 steps
+               in place, turn towards the middle, walk up to 0.6 m towards it, stand
+  random-walk  bouts of walking, turns on the spot (45-180 degrees in 1-4 steps), side
+               and back steps, standing and stepping in place, drawn from --seed, the
+               body's midpoint kept 0.4 m inside the edges (give it --seconds 120)
+
+Walker model (--walker NAME, default standard):
+  standard     the model described above
+  plate        a second model of other physics (dsp/include/niw/sim/plate_walker.hpp):
+               the body carries m (g + z'') with a vertical bounce per step, shared
+               between the feet by a weight-acceptance curve, and a centre-of-pressure
+               path, fitted to a real force-plate walk (bench/fit_plate_walker.py); a
+               shoe-shaped sole on a hexagonal lattice; cycloid swings; each step placed
+               from the stance foot, turns pivoting about it
+  Both play every script.
+
+Variation (the scenario suite's runs):
+  --vary N            draw mass (40-120 kg), foot length (0.22-0.30 m), step length and
+                      cadence (x 0.7-1.3), sensor gain error (up to 5%), offset (0-3 N),
+                      drift (0-2 N) and noise (0.5-2% of body weight on the floor's sum)
+                      from seed N; options given explicitly win; the values drawn are
+                      printed in the final line on stderr
+  --foot-length M     the sole's length (default 0.26; its width 0.385 x the length)
+  --gain-error G      each sensor's gain off by up to G (relative, uniform; default 0)
 
 Crouch and jump variations (the defaults are the timelines above):
   --gesture-speed X   time scale of the movement: 0.6 faster, 1.6 slower (default 1);
@@ -156,6 +190,7 @@ later than one frame period).
 )";
 
 constexpr int kDefaultPort = 9000;
+constexpr double kFootWidthRatio = 0.10 / 0.26;  // the default sole's
 
 struct Options {
     sim::FloorSimParams sim;
@@ -165,7 +200,33 @@ struct Options {
     std::string mocap_host;
     int mocap_port = 9001;  // the aggregator's
     bool udp = false, per_tile = false, mocap_udp = false;
+    std::optional<std::uint64_t> vary;
+    std::vector<std::string> given;  // the options given, which --vary leaves alone
 };
+
+bool given(const Options& o, const char* name) { return std::find(o.given.begin(), o.given.end(), name) != o.given.end(); }
+
+// --vary: the drawn values for whatever was not set explicitly.
+void apply_variation(Options& o)
+{
+    if (!o.vary) return;
+    auto& w = o.sim.walker;
+    const sim::Variation v = sim::draw_variation(*o.vary, w, floor::niw_floor());
+    if (!given(o, "--mass")) w.mass_kg = v.mass_kg;
+    if (!given(o, "--foot-length")) {
+        w.foot_length_m = v.foot_length_m;
+        w.foot_width_m = v.foot_length_m * kFootWidthRatio;
+    }
+    if (!given(o, "--step-length")) w.step_length_m = v.step_length_m;
+    if (!given(o, "--cadence")) w.cadence_steps_per_min = v.cadence_steps_per_min;
+    auto& e = o.sim.errors;
+    if (!given(o, "--clean")) {
+        if (!given(o, "--gain-error")) e.gain = v.gain_error;
+        if (!given(o, "--noise")) e.noise_n = v.noise_n;
+        if (!given(o, "--offset")) e.offset_n = v.offset_n;
+        if (!given(o, "--drift")) e.drift_n = v.drift_n;
+    }
+}
 
 sim::Pose parse_at(const std::string& v)
 {
@@ -216,10 +277,22 @@ Options parse(int argc, char** argv)
     for (int i = 1; i < argc; ++i) {
         std::string v;
         const std::string a = argv[i];
+        if (a.rfind("--", 0) == 0) o.given.push_back(a);
         if (take_option(argc, argv, i, "--script", v)) {
             if (!sim::parse_script(v, o.sim.script))
-                throw UsageError{"unknown script '" + v +
-                                 "' (cross, diagonal, turn, stand, one-foot, crouch, jump, two-walkers, shift)"};
+                throw UsageError{"unknown script '" + io::printable(v) + "' (" + sim::script_names() + ")"};
+        } else if (take_option(argc, argv, i, "--walker", v)) {
+            if (!sim::parse_model(v, o.sim.model))
+                throw UsageError{"unknown walker '" + io::printable(v) + "' (standard, plate)"};
+        } else if (take_option(argc, argv, i, "--vary", v)) {
+            const long s = parse_integer("--vary", v);
+            if (s < 0) throw UsageError{"--vary must be >= 0, not '" + v + "'"};
+            o.vary = static_cast<std::uint64_t>(s);
+        } else if (take_option(argc, argv, i, "--foot-length", v)) {
+            w.foot_length_m = parse_finite("--foot-length", v);
+            w.foot_width_m = w.foot_length_m * kFootWidthRatio;
+        } else if (take_option(argc, argv, i, "--gain-error", v)) {
+            o.sim.errors.gain = parse_finite("--gain-error", v);
         } else if (take_option(argc, argv, i, "--mass", v)) {
             w.mass_kg = parse_finite("--mass", v);
         } else if (take_option(argc, argv, i, "--cadence", v)) {
@@ -293,6 +366,7 @@ Options parse(int argc, char** argv)
             throw UsageError{"unknown option '" + io::printable(a) + "' (niw sim floor --help)"};
         }
     }
+    apply_variation(o);
     if (const char* why = sim::validate(w)) throw UsageError{why};
     if (const char* why = sim::validate(o.sim.errors)) throw UsageError{why};
     if (const char* why = sim::validate(o.mocap_params)) throw UsageError{why};
@@ -508,6 +582,24 @@ void sleep_until_ns(std::int64_t t)
     }
 }
 
+// The walker model and the drawn variation, for the summary line (empty by default).
+std::string describe(const Options& o)
+{
+    std::string s;
+    char buf[256];
+    if (o.sim.model != sim::WalkerModel::standard) s += std::string(" walker=") + sim::model_name(o.sim.model);
+    if (o.vary) {
+        const auto& w = o.sim.walker;
+        const auto& e = o.sim.errors;
+        std::snprintf(buf, sizeof buf,
+                      " vary=%llu mass=%.1f foot=%.3f step=%.3f cadence=%.1f gain=%.4f noise=%.3f offset=%.3f drift=%.3f",
+                      static_cast<unsigned long long>(*o.vary), w.mass_kg, w.foot_length_m, w.step_length_m,
+                      w.cadence_steps_per_min, e.gain, e.noise_n, e.offset_n, e.drift_n);
+        s += buf;
+    }
+    return s;
+}
+
 }  // namespace
 
 int sim_floor(int argc, char** argv)
@@ -545,15 +637,14 @@ int sim_floor(int argc, char** argv)
     out.events = open_csv(o.events, "name,start,end");
     out.mocap = open_csv(o.mocap, "t,id,x,y,z");
     if (out.events)
-        for (const sim::Walker& walker : sim.walkers())
-            for (const sim::GestureEvent& e : walker.gestures(o.sim.seconds)) {
+        for (const sim::GestureEvent& e : sim.gestures(o.sim.seconds)) {
                 out.line.clear();
                 out.line.fixed(e.start_s, 6);
                 out.line.comma();
                 out.line.fixed(e.end_s, 6);
                 std::fprintf(out.events, "%s,", e.name);
                 out.line.write(out.events);
-            }
+        }
 
     std::vector<float> frame(static_cast<std::size_t>(g.sensors()));
     const long frames = sim.frame_count();
@@ -564,8 +655,8 @@ int sim_floor(int argc, char** argv)
             out.write(sim, sim.time_s(n), frame);
         }
         out.finish(o.mocap_params);
-        std::fprintf(stderr, "niw sim floor: frames=%ld script=%s rate=%g seconds=%g\n", frames,
-                     sim::script_name(o.sim.script), o.sim.rate_hz, o.sim.seconds);
+        std::fprintf(stderr, "niw sim floor: frames=%ld script=%s rate=%g seconds=%g%s\n", frames,
+                     sim::script_name(o.sim.script), o.sim.rate_hz, o.sim.seconds, describe(o).c_str());
         return 0;
     }
 

@@ -7,6 +7,7 @@
 
 #include "floor_random.hpp"
 #include "niw/sim/floor_walker.hpp"
+#include "niw/sim/plate_walker.hpp"
 
 namespace niw::sim {
 
@@ -144,10 +145,12 @@ const char* validate(const SensorErrors& e)
     if (!in(e.noise_n, 1000.0)) return "noise must be 0..1000 N";
     if (!in(e.offset_n, 10000.0)) return "offset must be 0..10000 N";
     if (!in(e.drift_n, 10000.0)) return "drift must be 0..10000 N";
+    if (!in(e.gain, 0.5)) return "gain error must be 0..0.5";
     return nullptr;
 }
 
-FloorSimulator::FloorSimulator(const floor::Geometry& g, const FloorSimParams& p) : geometry_(g), params_(p)
+FloorSimulator::FloorSimulator(const floor::Geometry& g, const FloorSimParams& p)
+    : geometry_(g), params_(p), footprint_(p.walker.foot_length_m, p.walker.foot_width_m)
 {
     if (!g.valid()) throw std::invalid_argument("invalid floor geometry");
     if (!(std::isfinite(p.rate_hz) && p.rate_hz > 0.0 && p.rate_hz <= 20000.0))
@@ -155,10 +158,13 @@ FloorSimulator::FloorSimulator(const floor::Geometry& g, const FloorSimParams& p
     if (!(std::isfinite(p.seconds) && p.seconds > 0.0 && p.seconds <= 86400.0))
         throw std::invalid_argument("seconds must be in (0, 86400]");
     if (const char* why = validate(p.errors)) throw std::invalid_argument(why);
-    walkers_ = make_walkers(p.script, p.walker, g, p.seconds, p.seed, p.at, p.lane);
+    if (p.model == WalkerModel::plate)
+        plate_walkers_ = make_plate_walkers(p.script, p.walker, g, p.seconds, p.seed, p.at, p.lane);
+    else
+        walkers_ = make_walkers(p.script, p.walker, g, p.seconds, p.seed, p.at, p.lane);
     tiles_.resize(static_cast<std::size_t>(g.tiles()));
     clean_.resize(static_cast<std::size_t>(g.sensors()));
-    feet_.resize(2 * walkers_.size());
+    feet_.resize(2 * (walkers_.size() + plate_walkers_.size()));
     const std::size_t n = clean_.size();
     offset_.resize(n);
     drift_amp_.resize(n);
@@ -172,6 +178,25 @@ FloorSimulator::FloorSimulator(const floor::Geometry& g, const FloorSimParams& p
         drift_phase_[i] = 2.0 * pi * random::uniform01(key, i, 3);
     }
     noise_key_ = random::mix(p.seed, 4);
+    // gains from a key of their own, so that a run without gain errors draws as before
+    gain_.assign(n, 0.0);
+    const std::uint64_t gain_key = random::mix(p.seed, 5);
+    if (p.errors.gain > 0.0)
+        for (std::size_t i = 0; i < n; ++i) gain_[i] = p.errors.gain * (2.0 * random::uniform01(gain_key, i, 0) - 1.0);
+}
+
+FloorSimulator::~FloorSimulator() = default;
+
+std::span<const PlateWalker> FloorSimulator::plate_walkers() const { return plate_walkers_; }
+
+std::vector<GestureEvent> FloorSimulator::gestures(double seconds) const
+{
+    std::vector<GestureEvent> out;
+    for (const Walker& w : walkers_)
+        for (const GestureEvent& e : w.gestures(seconds)) out.push_back(e);
+    for (const PlateWalker& w : plate_walkers_)
+        for (const GestureEvent& e : w.gestures(seconds)) out.push_back(e);
+    return out;
 }
 
 long FloorSimulator::frame_count() const
@@ -202,6 +227,24 @@ void FloorSimulator::frame(long n, std::span<float> out)
             ft.contact = load.samples_on_floor > 0;
         }
     }
+    for (std::size_t w = 0; w < plate_walkers_.size(); ++w) {
+        const PlateState st = plate_walkers_[w].state(t);
+        for (int side = 0; side < 2; ++side) {
+            const PlateFoot& fs = st.feet[static_cast<std::size_t>(side)];
+            FootTruth& ft = feet_[2 * w + static_cast<std::size_t>(side)];
+            ft.pose = fs.pose;
+            ft.stance = fs.stance;
+            ft.body_force_n = fs.force_n;
+            ft.force_n = 0.0;
+            ft.centroid = {fs.pose.x_m, fs.pose.y_m};
+            ft.contact = false;
+            if (!fs.stance) continue;
+            const Footprint::Load load = plate_walkers_[w].sole().press(geometry_, fs, side, tiles_);
+            ft.force_n = load.force_n;
+            ft.centroid = load.centroid;
+            ft.contact = load.samples_on_floor > 0;
+        }
+    }
     std::fill(clean_.begin(), clean_.end(), 0.0f);
     for (int r = 0; r < geometry_.rows; ++r)
         for (int c = 0; c < geometry_.cols; ++c) {
@@ -220,7 +263,7 @@ void FloorSimulator::frame(long n, std::span<float> out)
         for (std::size_t k = 0; k < 2 && i + k < clean_.size(); ++k) {
             const std::size_t j = i + k;
             const double drift = drift_amp_[j] * (std::sin(drift_omega_[j] * t + drift_phase_[j]) - std::sin(drift_phase_[j]));
-            out[j] = static_cast<float>(clean_[j] + offset_[j] + drift + sigma * (k == 0 ? z0 : z1));
+            out[j] = static_cast<float>(clean_[j] * (1.0 + gain_[j]) + offset_[j] + drift + sigma * (k == 0 ? z0 : z1));
         }
     }
 }

@@ -11,6 +11,7 @@
 #include "floor_random.hpp"
 #include "gait_curves.hpp"
 #include "niw/sim/floor_walker.hpp"
+#include "niw/sim/scenario.hpp"
 
 namespace niw::sim {
 
@@ -117,6 +118,8 @@ const char* validate(const WalkerParams& p)
     if (!in(p.gesture_speed, 0.3, 3.0)) return "gesture speed must be 0.3..3";
     if (!in(p.gesture_depth, 0.2, 2.0)) return "gesture depth must be 0.2..2";
     if (!in(p.gesture_pause_s, 0.0, 10.0)) return "gesture pause must be 0..10 s";
+    if (!in(p.foot_length_m, 0.15, 0.40)) return "foot length must be 0.15..0.4 m";
+    if (!in(p.foot_width_m, 0.05, 0.16)) return "foot width must be 0.05..0.16 m";
     return nullptr;
 }
 
@@ -130,7 +133,15 @@ constexpr struct {
     {FloorScript::jump, "jump"},         {FloorScript::two_walkers, "two-walkers"}, {FloorScript::shift, "shift"},
     {FloorScript::pivot, "pivot"},       {FloorScript::slide, "slide"},       {FloorScript::tape, "tape"},
     {FloorScript::arrow, "arrow"},       {FloorScript::slider, "slider"},
+    {FloorScript::spin_90, "spin-90"},   {FloorScript::spin_180, "spin-180"}, {FloorScript::side_step, "side-step"},
+    {FloorScript::backward, "backward"}, {FloorScript::stop_and_stand, "stop-and-stand"},
+    {FloorScript::step_in_place, "step-in-place"}, {FloorScript::anywhere, "anywhere"},
+    {FloorScript::random_walk, "random-walk"},
 };
+constexpr struct {
+    WalkerModel model;
+    const char* name;
+} kModels[] = {{WalkerModel::standard, "standard"}, {WalkerModel::plate, "plate"}};
 }  // namespace
 
 const char* script_name(FloorScript s)
@@ -138,6 +149,33 @@ const char* script_name(FloorScript s)
     for (const auto& k : kScripts)
         if (k.script == s) return k.name;
     return "?";
+}
+
+const char* script_names()
+{
+    static const std::string all = [] {
+        std::string s;
+        for (const auto& k : kScripts) s += (s.empty() ? "" : ", ") + std::string(k.name);
+        return s;
+    }();
+    return all.c_str();
+}
+
+const char* model_name(WalkerModel m)
+{
+    for (const auto& k : kModels)
+        if (k.model == m) return k.name;
+    return "?";
+}
+
+bool parse_model(std::string_view name, WalkerModel& out)
+{
+    for (const auto& k : kModels)
+        if (name == k.name) {
+            out = k.model;
+            return true;
+        }
+    return false;
 }
 
 bool parse_script(std::string_view name, FloorScript& out)
@@ -513,8 +551,11 @@ Walker shuttle(const WalkerParams& p, std::uint64_t seed, Pose start, double dis
 //           layout, x = 1.5 tiles), the left foot presses the north arrow for 1.5 s; 6 s
 //   slider  standing at x = 3.5 tiles, the right foot lands on the zoom slider (the last
 //           column) at y = 0.45 and slides up to y = 1.35 in 1.5 s; back; 8 s
-Walker navigation_walker(FloorScript script, const WalkerParams& p, const floor::Geometry& g, std::optional<Pose> at,
-                         std::uint64_t seed)
+}  // namespace
+
+std::pair<std::array<std::vector<FootMove>, 2>, double> navigation_moves(FloorScript script, const WalkerParams& p,
+                                                                         const floor::Geometry& g,
+                                                                         std::optional<Pose> at)
 {
     // Feet lengthwise in the middle of a tile's column (the sole is 0.26 m long, a tile
     // 0.3048 m): a foot put down flat across two tiles may read as two contacts.
@@ -577,6 +618,16 @@ Walker navigation_walker(FloorScript script, const WalkerParams& p, const floor:
     default:
         throw std::invalid_argument("not a navigation script");
     }
+    (void)p;
+    return {std::move(m), period};
+}
+
+namespace {
+
+Walker navigation_walker(FloorScript script, const WalkerParams& p, const floor::Geometry& g, std::optional<Pose> at,
+                         std::uint64_t seed)
+{
+    auto [m, period] = navigation_moves(script, p, g, at);
     return Walker(p, std::move(m), period, seed);
 }
 
@@ -650,6 +701,10 @@ std::vector<Walker> make_walkers(FloorScript script, const WalkerParams& p, cons
     case FloorScript::arrow:
     case FloorScript::slider:
         out.push_back(navigation_walker(script, p, g, at, s0));
+        break;
+    default:
+        for (const ScenarioPlan& plan : scenario_plans(script, p, g, seconds, seed, at, lane))
+            out.push_back(standard_plan_walker(plan, p, seconds, s0));
         break;
     }
     return out;

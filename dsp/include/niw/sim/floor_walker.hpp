@@ -21,6 +21,7 @@
 
 namespace niw::sim {
 
+class PlateWalker;
 inline constexpr double kGravity = 9.80665;
 
 // Where a foot is: the midpoint of its sole and its heading (heel to toe, radians
@@ -99,15 +100,28 @@ struct WalkerParams {
     double gesture_speed = 1.0;    // time scale of the movement: 0.6 faster, 1.6 slower
     double gesture_depth = 1.0;    // crouch depth and jump height (flight time ~ sqrt)
     double gesture_pause_s = 0.0;  // extra hold at the bottom of a crouch / on the toes before a jump
+    double foot_length_m = 0.26;   // the sole (both walker models)
+    double foot_width_m = 0.10;
 };
 const char* validate(const WalkerParams& p);  // why it is refused, or nullptr
 
 enum class FloorScript { cross, diagonal, turn, stand, one_foot, crouch, jump, two_walkers, shift,
-                         pivot, slide, tape, arrow, slider };
+                         pivot, slide, tape, arrow, slider,
+                         spin_90, spin_180, side_step, backward, stop_and_stand, step_in_place, anywhere,
+                         random_walk };
 // "cross", "diagonal", "turn", "stand", "one-foot", "crouch", "jump", "two-walkers", "shift",
-// and the navigation scripts (seed 2.1, 2.2.1) "pivot", "slide", "tape", "arrow", "slider".
+// the navigation scripts (seed 2.1, 2.2.1) "pivot", "slide", "tape", "arrow", "slider", and
+// the scenario suite's (scenario.hpp) "spin-90", "spin-180", "side-step", "backward",
+// "stop-and-stand", "step-in-place", "anywhere", "random-walk".
 const char* script_name(FloorScript s);
 bool parse_script(std::string_view name, FloorScript& out);
+const char* script_names();  // all of them, comma-separated, for messages
+
+// The walker models: standard (this file) and plate (plate_walker.hpp: other gait curves,
+// load model, sole and stepping, fitted to a real force-plate walk).
+enum class WalkerModel { standard, plate };
+const char* model_name(WalkerModel m);
+bool parse_model(std::string_view name, WalkerModel& out);
 
 // The repeating timelines of the standing scripts (seconds from the start of each
 // repetition). Between gestures the walker stands quietly.
@@ -219,11 +233,13 @@ struct SensorErrors {
     double noise_n = 0.5;   // white Gaussian, standard deviation per sensor and frame
     double offset_n = 2.0;  // each sensor's zero offset, uniform in [-offset, +offset]
     double drift_n = 1.0;   // each zero wanders by a sinusoid of amplitude up to this, period 60-300 s
+    double gain = 0.0;      // each sensor's gain error, uniform in [-gain, +gain] (relative)
 };
 const char* validate(const SensorErrors& e);
 
 struct FloorSimParams {
     FloorScript script = FloorScript::cross;
+    WalkerModel model = WalkerModel::standard;
     WalkerParams walker;
     SensorErrors errors;
     double rate_hz = 100.0;
@@ -247,6 +263,7 @@ class FloorSimulator {
 public:
     // Throws std::invalid_argument naming a bad parameter.
     FloorSimulator(const floor::Geometry& g, const FloorSimParams& p);
+    ~FloorSimulator();
 
     // Computes frame n (t = n / rate): the measured values, with sensor errors, into `out`
     // (g.sensors() values, CONTRACTS.md order). Deterministic in (seed, n); allocates nothing.
@@ -261,18 +278,22 @@ public:
 
     const floor::Geometry& geometry() const { return geometry_; }
     const FloorSimParams& params() const { return params_; }
-    std::span<const Walker> walkers() const { return walkers_; }
+    std::span<const Walker> walkers() const { return walkers_; }  // the standard model's
+    std::span<const PlateWalker> plate_walkers() const;  // the plate model's
     const Footprint& footprint() const { return footprint_; }
+    // Every walker's crouches and jumps that start in [0, seconds), in walker order.
+    std::vector<GestureEvent> gestures(double seconds) const;
 
 private:
     floor::Geometry geometry_;
     FloorSimParams params_;
     Footprint footprint_;
     std::vector<Walker> walkers_;
+    std::vector<PlateWalker> plate_walkers_;
     std::vector<Footprint::TileSum> tiles_;
     std::vector<float> clean_;
     std::vector<FootTruth> feet_;
-    std::vector<double> offset_, drift_amp_, drift_omega_, drift_phase_;
+    std::vector<double> offset_, drift_amp_, drift_omega_, drift_phase_, gain_;
     std::uint64_t noise_key_ = 0;
 };
 
