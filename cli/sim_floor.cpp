@@ -123,6 +123,7 @@ Crouch and jump variations (the defaults are the timelines above):
   The repetition period grows by the time the gesture gained.
 
 Walker:
+  --walker NAME       the walker model: standard (default) or plate (above)
   --mass KG           body mass (default 70)
   --cadence N         steps per minute, both feet (default 105)
   --step-length M     heel strike to the other foot's heel strike (default 0.65)

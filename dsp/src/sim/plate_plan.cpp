@@ -48,6 +48,11 @@ public:
             for (int j = 0; j < i.steps; ++j) step(next_, feet_[next_], step_s_, 0.4);
             break;
         case K::stand: t_ += i.amount; break;
+        case K::go_to: {
+            const Pose body{(feet_[0].x_m + feet_[1].x_m) / 2, (feet_[0].y_m + feet_[1].y_m) / 2, heading_};
+            for (const Intent& j : resolve_go_to(i, body)) play(j);
+            break;
+        }
         case K::lift: {
             // the right foot up in place for `amount` seconds
             lift(1, feet_[1], i.amount);

@@ -2,6 +2,7 @@
 // run-to-run variation (scenario.hpp; docs/tracking-scenarios.md).
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <stdexcept>
 
@@ -53,55 +54,65 @@ void repeat(ScenarioPlan& plan, const std::vector<Intent>& pattern, const Walker
         }
 }
 
-// The random walk: short bouts of walking, turning on the spot (45-180 degrees in 1-4
-// steps), side and back steps, standing and stepping in place, each chosen by the seed; a
-// move that would take the body's midpoint nearer than `margin` to an edge becomes a turn
-// towards the middle of the floor.
+// The random walk: walks to points drawn inside the floor (0.5 m from the edges), each
+// followed by one to three moves on the spot: turns (45-180 degrees in 1-4 steps), a side or
+// back step, standing, stepping in place; a side or back step that would take the body's
+// midpoint nearer than 0.35 m to an edge is left out. Walking to a point starts from where
+// the walker really is, so small drifts of a model's own stepping do not add up.
 void random_walk(ScenarioPlan& plan, const WalkerParams& p, const floor::Geometry& g, std::uint64_t seed, double until)
 {
-    const double margin = 0.4, w = g.width_m(), d = g.depth_m();
+    const double w = g.width_m(), d = g.depth_m(), inner = 0.5, margin = 0.35;
     Pose b = plan.start;
-    const auto inside = [&](double x, double y) { return x >= margin && x <= w - margin && y >= margin && y <= d - margin; };
     double t = 0.0;
     for (std::uint64_t k = 0; t < until; ++k) {
         const auto u = [&](int j) { return random::uniform01(seed, 1000 + k, static_cast<std::uint64_t>(j)); };
-        const double c = std::cos(b.theta_rad), s = std::sin(b.theta_rad);
-        Intent next;
-        const double pick = u(0);
-        double dx = 0.0, dy = 0.0;
-        if (pick < 0.3) {
-            next = walk(p.step_length_m * (1 + std::floor(3 * u(1))));
-            dx = next.amount * c, dy = next.amount * s;
-        } else if (pick < 0.5) {
-            const double a = (pi / 4 + u(1) * 3 * pi / 4) * (u(2) < 0.5 ? -1 : 1);
-            const int least = static_cast<int>(std::ceil(std::abs(a) / (pi / 2) - 1e-9));
-            next = turn(a, least + static_cast<int>(std::floor(u(3) * (5 - least))));
-        } else if (pick < 0.6) {
-            next = side((0.25 + 0.25 * u(1)) * (u(2) < 0.5 ? -1 : 1));
-            dx = -next.amount * s, dy = next.amount * c;
-        } else if (pick < 0.7) {
-            next = back(0.55 * p.step_length_m * (1 + std::floor(2 * u(1))));
-            dx = -next.amount * c, dy = -next.amount * s;
-        } else if (pick < 0.85) {
-            next = stand(1.0 + 2.0 * u(1));
-        } else {
-            next = in_place(2 + static_cast<int>(std::floor(3 * u(1))));
+        Intent go{K::go_to, 0.0, 0, {}, inner + (w - 2 * inner) * u(0), inner + (d - 2 * inner) * u(1)};
+        const double dist = std::hypot(go.to_x - b.x_m, go.to_y - b.y_m);
+        if (dist > 0.1) b.theta_rad = std::atan2(go.to_y - b.y_m, go.to_x - b.x_m);
+        b.x_m = go.to_x;
+        b.y_m = go.to_y;
+        plan.intents.push_back(go);
+        t += duration(walk(dist), p) + duration(turn(pi, 4), p);
+        const int moves = 1 + static_cast<int>(std::floor(3 * u(2)));
+        for (int m = 0; m < moves; ++m) {
+            const auto v = [&](int j) { return u(10 + 4 * m + j); };
+            const double c = std::cos(b.theta_rad), s = std::sin(b.theta_rad), pick = v(0);
+            Intent next = stand(1.0 + 2.0 * v(1));
+            if (pick < 0.4) {
+                const double a = (pi / 4 + v(1) * 3 * pi / 4) * (v(2) < 0.5 ? -1 : 1);
+                const int least = static_cast<int>(std::ceil(std::abs(a) / (pi / 2) - 1e-9));
+                next = turn(a, least + static_cast<int>(std::floor(v(3) * (5 - least))));
+                b.theta_rad = std::remainder(b.theta_rad + a, 2 * pi);
+            } else if (pick < 0.55 || pick < 0.65) {
+                const bool sideways = pick < 0.55;
+                const double reach = sideways ? (0.25 + 0.15 * v(1)) * (v(2) < 0.5 ? -1 : 1) : 0.55 * p.step_length_m;
+                const double x = b.x_m + (sideways ? -reach * s : -reach * c), y = b.y_m + (sideways ? reach * c : -reach * s);
+                if (x >= margin && x <= w - margin && y >= margin && y <= d - margin) {
+                    next = sideways ? side(reach) : back(reach);
+                    b.x_m = x;
+                    b.y_m = y;
+                }
+            } else if (pick < 0.8) {
+                next = in_place(2 + static_cast<int>(std::floor(3 * v(1))));
+            }
+            plan.intents.push_back(next);
+            t += duration(next, p);
         }
-        if ((dx != 0.0 || dy != 0.0) && !inside(b.x_m + dx, b.y_m + dy)) {
-            const double a = std::remainder(std::atan2(d / 2 - b.y_m, w / 2 - b.x_m) - b.theta_rad, 2 * pi);
-            next = turn(a, std::clamp(static_cast<int>(std::ceil(std::abs(a) / (pi / 4))), 1, 4));
-            dx = dy = 0.0;
-        }
-        if (next.kind == K::turn && std::abs(next.amount) < 0.2) next = stand(1.0);
-        if (next.kind == K::turn) b.theta_rad = std::remainder(b.theta_rad + next.amount, 2 * pi);
-        b.x_m += dx;
-        b.y_m += dy;
-        plan.intents.push_back(next);
-        t += duration(next, p);
     }
 }
 
 }  // namespace
+
+std::vector<Intent> resolve_go_to(const Intent& go, const Pose& body)
+{
+    std::vector<Intent> out;
+    const double dx = go.to_x - body.x_m, dy = go.to_y - body.y_m, dist = std::hypot(dx, dy);
+    if (dist < 0.1) return out;
+    const double a = std::remainder(std::atan2(dy, dx) - body.theta_rad, 2 * pi);
+    if (std::abs(a) > 0.2) out.push_back(turn(a, std::clamp(static_cast<int>(std::ceil(std::abs(a) / (pi / 4))), 1, 4)));
+    out.push_back(walk(dist));
+    return out;
+}
 
 bool has_plan(FloorScript s)
 {
@@ -283,8 +294,11 @@ Walker standard_plan_walker(const ScenarioPlan& plan, const WalkerParams& p, dou
         }
         place(next, at_body(next, p.stance_width_m / 2, k));  // the other foot closes
     };
-    for (const Intent& i : plan.intents) {
+    std::function<void(const Intent&)> play = [&](const Intent& i) {
         switch (i.kind) {
+        case K::go_to:
+            for (const Intent& j : resolve_go_to(i, body)) play(j);
+            break;
         case K::walk:
         case K::back: {
             const double len = i.kind == K::walk ? p.step_length_m : 0.6 * p.step_length_m;
@@ -325,7 +339,8 @@ Walker standard_plan_walker(const ScenarioPlan& plan, const WalkerParams& p, dou
         default:
             throw std::invalid_argument("the standard walker plays its own lift, crouch, jump and shift scripts");
         }
-    }
+    };
+    for (const Intent& i : plan.intents) play(i);
     const double period = std::max(t, seconds) + 10.0;
     for (int side = 0; side < 2; ++side) moves[side].push_back({since[side], period, foot[side], foot[side], true});
     return Walker(p, std::move(moves), period, seed);

@@ -18,7 +18,7 @@
 namespace niw::sim {
 
 struct Intent {
-    enum class Kind { walk, back, side, turn, stand, in_place, lift, crouch, jump, shift };
+    enum class Kind { walk, back, side, turn, stand, in_place, lift, crouch, jump, shift, go_to };
     Kind kind = Kind::stand;
     // walk, back: metres along the heading; side: metres, + to the walker's left; turn:
     // radians, + counter-clockwise; stand, lift (the right foot): seconds; shift: the left
@@ -29,6 +29,9 @@ struct Intent {
     // shift: {time the move takes}; crouch: {descent, hold, ascent}; jump: {push-off,
     // flight, landing}, seconds
     std::array<double, 3> times{};
+    // go_to: walk to this point (turning towards it on the spot first) from wherever the
+    // walker model's own steps have brought it
+    double to_x = 0.0, to_y = 0.0;
 };
 
 // Where the walker starts (standing, feet stance width apart around the midpoint, facing
@@ -46,6 +49,10 @@ bool has_plan(FloorScript s);
 std::vector<ScenarioPlan> scenario_plans(FloorScript s, const WalkerParams& p, const floor::Geometry& g,
                                          double seconds, std::uint64_t seed, std::optional<Pose> at,
                                          std::optional<double> lane);
+
+// A go_to from a body pose (midpoint between the feet, heading): the turn on the spot
+// towards the point (none if within 0.2 rad) and the walk there (none within 0.1 m).
+std::vector<Intent> resolve_go_to(const Intent& go, const Pose& body);
 
 // The navigation scripts as each foot's moves over one period (floor_walker.cpp's list).
 std::pair<std::array<std::vector<FootMove>, 2>, double> navigation_moves(FloorScript s, const WalkerParams& p,
