@@ -115,25 +115,18 @@ Footprint::Load Footprint::press(const floor::Geometry& g, const Pose& pose, int
                                      std::max(0.0, roll.toe)};
     const double c = std::cos(pose.theta_rad), s = std::sin(pose.theta_rad);
     const double lateral = side == 0 ? 1.0 : -1.0;  // the left foot's lateral edge is on its left
-    double f = 0.0, fx = 0.0, fy = 0.0;
+    Accumulator sum{tiles, out};
     for (const Sample& k : samples_) {
         const double v = lateral * k.m;
         const double x = pose.x_m + k.u * c - v * s, y = pose.y_m + k.u * s + v * c;
         const int tile = g.tile_at({x, y});
         if (tile < 0) continue;
-        ++out.samples_on_floor;
-        const double p = scale * (w[0] * k.density[0] + w[1] * k.density[1] + w[2] * k.density[2] +
-                                  w[3] * k.density[3]) * (1.0 + tilt * k.m / half);
-        TileSum& t = tiles[static_cast<std::size_t>(tile)];
-        t.force_n += p;
-        t.moment_x += p * x;
-        t.moment_y += p * y;
-        f += p;
-        fx += p * x;
-        fy += p * y;
+        sum.add(tile,
+                scale * (w[0] * k.density[0] + w[1] * k.density[1] + w[2] * k.density[2] + w[3] * k.density[3]) *
+                    (1.0 + tilt * k.m / half),
+                x, y);
     }
-    out.force_n = f;
-    if (f > 0.0) out.centroid = {fx / f, fy / f};
+    sum.finish();
     return out;
 }
 
@@ -209,40 +202,35 @@ void FloorSimulator::frame(long n, std::span<float> out)
     if (out.size() != clean_.size()) throw std::invalid_argument("frame: wrong number of sensors");
     const double t = time_s(n);
     std::fill(tiles_.begin(), tiles_.end(), Footprint::TileSum{});
+    // A foot's truth: where it is and, in stance, what its sole put on the floor.
+    const auto record = [&](std::size_t k, const auto& fs, auto press) {
+        FootTruth& ft = feet_[k];
+        ft.pose = fs.pose;
+        ft.stance = fs.stance;
+        ft.body_force_n = fs.force_n;
+        ft.force_n = 0.0;
+        ft.centroid = {fs.pose.x_m, fs.pose.y_m};
+        ft.contact = false;
+        if (!fs.stance) return;
+        const Footprint::Load load = press();
+        ft.force_n = load.force_n;
+        ft.centroid = load.centroid;
+        ft.contact = load.samples_on_floor > 0;
+    };
     for (std::size_t w = 0; w < walkers_.size(); ++w) {
         const WalkerState st = walkers_[w].state(t);
         for (int side = 0; side < 2; ++side) {
             const FootState& fs = st.feet[static_cast<std::size_t>(side)];
-            FootTruth& ft = feet_[2 * w + static_cast<std::size_t>(side)];
-            ft.pose = fs.pose;
-            ft.stance = fs.stance;
-            ft.body_force_n = fs.force_n;
-            ft.force_n = 0.0;
-            ft.centroid = {fs.pose.x_m, fs.pose.y_m};
-            ft.contact = false;
-            if (!fs.stance) continue;
-            const Footprint::Load load = footprint_.press(geometry_, fs.pose, side, fs.force_n, fs.roll, tiles_);
-            ft.force_n = load.force_n;
-            ft.centroid = load.centroid;
-            ft.contact = load.samples_on_floor > 0;
+            record(2 * w + static_cast<std::size_t>(side), fs,
+                   [&] { return footprint_.press(geometry_, fs.pose, side, fs.force_n, fs.roll, tiles_); });
         }
     }
     for (std::size_t w = 0; w < plate_walkers_.size(); ++w) {
         const PlateState st = plate_walkers_[w].state(t);
         for (int side = 0; side < 2; ++side) {
             const PlateFoot& fs = st.feet[static_cast<std::size_t>(side)];
-            FootTruth& ft = feet_[2 * w + static_cast<std::size_t>(side)];
-            ft.pose = fs.pose;
-            ft.stance = fs.stance;
-            ft.body_force_n = fs.force_n;
-            ft.force_n = 0.0;
-            ft.centroid = {fs.pose.x_m, fs.pose.y_m};
-            ft.contact = false;
-            if (!fs.stance) continue;
-            const Footprint::Load load = plate_walkers_[w].sole().press(geometry_, fs, side, tiles_);
-            ft.force_n = load.force_n;
-            ft.centroid = load.centroid;
-            ft.contact = load.samples_on_floor > 0;
+            record(2 * w + static_cast<std::size_t>(side), fs,
+                   [&] { return plate_walkers_[w].sole().press(geometry_, fs, side, tiles_); });
         }
     }
     std::fill(clean_.begin(), clean_.end(), 0.0f);

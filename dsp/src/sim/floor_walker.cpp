@@ -10,6 +10,7 @@
 
 #include "floor_random.hpp"
 #include "gait_curves.hpp"
+#include "integrate.hpp"
 #include "niw/sim/floor_walker.hpp"
 #include "niw/sim/scenario.hpp"
 
@@ -69,15 +70,6 @@ double landing_bw(double t, double gain)
     return smoothstep(0.0, 0.015, t) + gain * (hump(t, 0.0, 0.09) + 0.35 * hump(t, 0.05, timeline::kJumpLanding));
 }
 
-// Midpoint-rule integral of f over [a, b].
-template <class F>
-double integrate(F f, double a, double b, int n = 20000)
-{
-    const double h = (b - a) / n;
-    double s = 0.0;
-    for (int i = 0; i < n; ++i) s += f(a + (i + 0.5) * h);
-    return s * h;
-}
 
 constexpr int kSwaySignals = 5;
 

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "floor_random.hpp"
+#include "integrate.hpp"
 #include "niw/sim/plate_walker.hpp"
 
 namespace niw::sim {
@@ -67,14 +68,6 @@ double land_bw(double t, double K)
 {
     const double x = t / kLandingTau_s;
     return 1.0 - std::exp(-t / 0.01) + K * x * std::exp(1.0 - x);
-}
-template <class F>
-double integral(F f, double a, double b, int n = 4000)
-{
-    const double h = (b - a) / n;
-    double s = 0.0;
-    for (int i = 0; i < n; ++i) s += f(a + (i + 0.5) * h);
-    return s * h;
 }
 
 }  // namespace
@@ -159,25 +152,15 @@ Footprint::Load ShoeSole::press(const floor::Geometry& g, const PlateFoot& foot,
     const double scale = foot.force_n / total;
     const double cs = std::cos(foot.pose.theta_rad), sn = std::sin(foot.pose.theta_rad);
     const double outward = side == 0 ? 1.0 : -1.0;  // the left foot's lateral edge is on its left
-    double f = 0, fx = 0, fy = 0;
+    Footprint::Accumulator sum{tiles, out};
     for (std::size_t k = 0; k < along_.size(); ++k) {
         if (!(along_[k] >= lo && along_[k] <= hi)) continue;
         const double v = outward * lateral_[k];
         const double x = foot.pose.x_m + along_[k] * cs - v * sn, y = foot.pose.y_m + along_[k] * sn + v * cs;
         const int tile = g.tile_at({x, y});
-        if (tile < 0) continue;
-        ++out.samples_on_floor;
-        const double p = scale * pressure(k);
-        Footprint::TileSum& ts = tiles[static_cast<std::size_t>(tile)];
-        ts.force_n += p;
-        ts.moment_x += p * x;
-        ts.moment_y += p * y;
-        f += p;
-        fx += p * x;
-        fy += p * y;
+        if (tile >= 0) sum.add(tile, scale * pressure(k), x, y);
     }
-    out.force_n = f;
-    if (f > 0) out.centroid = {fx / f, fy / f};
+    sum.finish();
     return out;
 }
 
@@ -204,11 +187,11 @@ PlateWalker::PlateWalker(const WalkerParams& p, std::array<std::vector<PlateSegm
         // The push-off's impulse gives the take-off speed g flight / 2 and the landing's
         // takes it back (integrals of F / m g - 1): each gain solves its linear condition.
         const double push = e.a, need = e.b / 2.0, landing = e.c;
-        const double p0 = integral([](double u) { return push_bw(u, 0.0) - 1.0; }, 0.0, 1.0) * push;
-        const double p1 = integral([](double u) { return push_bw(u, 1.0) - push_bw(u, 0.0); }, 0.0, 1.0) * push;
+        const double p0 = integrate([](double u) { return push_bw(u, 0.0) - 1.0; }, 0.0, 1.0, 4000) * push;
+        const double p1 = integrate([](double u) { return push_bw(u, 1.0) - push_bw(u, 0.0); }, 0.0, 1.0, 4000) * push;
         e.gain_push = (need - p0) / p1;
-        const double l0 = integral([](double s) { return land_bw(s, 0.0) - 1.0; }, 0.0, landing);
-        const double l1 = integral([](double s) { return land_bw(s, 1.0) - land_bw(s, 0.0); }, 0.0, landing);
+        const double l0 = integrate([](double s) { return land_bw(s, 0.0) - 1.0; }, 0.0, landing, 4000);
+        const double l1 = integrate([](double s) { return land_bw(s, 1.0) - land_bw(s, 0.0); }, 0.0, landing, 4000);
         e.gain_land = (need - l0) / l1;
     }
     for (int k = 0; k < 4; ++k)

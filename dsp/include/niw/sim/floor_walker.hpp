@@ -64,6 +64,30 @@ public:
         int samples_on_floor = 0;
     };
 
+    // A sole's pressure summed sample by sample: a sample on a tile adds to that tile's
+    // sums and to the foot's load (both walker models' soles press through it).
+    struct Accumulator {
+        std::span<TileSum> tiles;
+        Load& out;
+        double f = 0.0, fx = 0.0, fy = 0.0;
+        void add(int tile, double p, double x, double y)
+        {
+            ++out.samples_on_floor;
+            TileSum& t = tiles[static_cast<std::size_t>(tile)];
+            t.force_n += p;
+            t.moment_x += p * x;
+            t.moment_y += p * y;
+            f += p;
+            fx += p * x;
+            fy += p * y;
+        }
+        void finish()
+        {
+            out.force_n = f;
+            if (f > 0.0) out.centroid = {fx / f, fy / f};
+        }
+    };
+
     explicit Footprint(double length_m = 0.26, double width_m = 0.10, double spacing_m = 0.005);
 
     // Adds the pressure of a foot (side 0 left, 1 right) carrying `force_n` with `roll`
