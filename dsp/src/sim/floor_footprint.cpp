@@ -7,6 +7,7 @@
 
 #include "floor_random.hpp"
 #include "niw/sim/floor_walker.hpp"
+#include "niw/sim/plate_walker.hpp"
 
 namespace niw::sim {
 
@@ -114,25 +115,18 @@ Footprint::Load Footprint::press(const floor::Geometry& g, const Pose& pose, int
                                      std::max(0.0, roll.toe)};
     const double c = std::cos(pose.theta_rad), s = std::sin(pose.theta_rad);
     const double lateral = side == 0 ? 1.0 : -1.0;  // the left foot's lateral edge is on its left
-    double f = 0.0, fx = 0.0, fy = 0.0;
+    Accumulator sum{tiles, out};
     for (const Sample& k : samples_) {
         const double v = lateral * k.m;
         const double x = pose.x_m + k.u * c - v * s, y = pose.y_m + k.u * s + v * c;
         const int tile = g.tile_at({x, y});
         if (tile < 0) continue;
-        ++out.samples_on_floor;
-        const double p = scale * (w[0] * k.density[0] + w[1] * k.density[1] + w[2] * k.density[2] +
-                                  w[3] * k.density[3]) * (1.0 + tilt * k.m / half);
-        TileSum& t = tiles[static_cast<std::size_t>(tile)];
-        t.force_n += p;
-        t.moment_x += p * x;
-        t.moment_y += p * y;
-        f += p;
-        fx += p * x;
-        fy += p * y;
+        sum.add(tile,
+                scale * (w[0] * k.density[0] + w[1] * k.density[1] + w[2] * k.density[2] + w[3] * k.density[3]) *
+                    (1.0 + tilt * k.m / half),
+                x, y);
     }
-    out.force_n = f;
-    if (f > 0.0) out.centroid = {fx / f, fy / f};
+    sum.finish();
     return out;
 }
 
@@ -144,10 +138,12 @@ const char* validate(const SensorErrors& e)
     if (!in(e.noise_n, 1000.0)) return "noise must be 0..1000 N";
     if (!in(e.offset_n, 10000.0)) return "offset must be 0..10000 N";
     if (!in(e.drift_n, 10000.0)) return "drift must be 0..10000 N";
+    if (!in(e.gain, 0.5)) return "gain error must be 0..0.5";
     return nullptr;
 }
 
-FloorSimulator::FloorSimulator(const floor::Geometry& g, const FloorSimParams& p) : geometry_(g), params_(p)
+FloorSimulator::FloorSimulator(const floor::Geometry& g, const FloorSimParams& p)
+    : geometry_(g), params_(p), footprint_(p.walker.foot_length_m, p.walker.foot_width_m)
 {
     if (!g.valid()) throw std::invalid_argument("invalid floor geometry");
     if (!(std::isfinite(p.rate_hz) && p.rate_hz > 0.0 && p.rate_hz <= 20000.0))
@@ -155,10 +151,13 @@ FloorSimulator::FloorSimulator(const floor::Geometry& g, const FloorSimParams& p
     if (!(std::isfinite(p.seconds) && p.seconds > 0.0 && p.seconds <= 86400.0))
         throw std::invalid_argument("seconds must be in (0, 86400]");
     if (const char* why = validate(p.errors)) throw std::invalid_argument(why);
-    walkers_ = make_walkers(p.script, p.walker, g, p.seconds, p.seed, p.at, p.lane);
+    if (p.model == WalkerModel::plate)
+        plate_walkers_ = make_plate_walkers(p.script, p.walker, g, p.seconds, p.seed, p.at, p.lane);
+    else
+        walkers_ = make_walkers(p.script, p.walker, g, p.seconds, p.seed, p.at, p.lane);
     tiles_.resize(static_cast<std::size_t>(g.tiles()));
     clean_.resize(static_cast<std::size_t>(g.sensors()));
-    feet_.resize(2 * walkers_.size());
+    feet_.resize(2 * (walkers_.size() + plate_walkers_.size()));
     const std::size_t n = clean_.size();
     offset_.resize(n);
     drift_amp_.resize(n);
@@ -172,6 +171,25 @@ FloorSimulator::FloorSimulator(const floor::Geometry& g, const FloorSimParams& p
         drift_phase_[i] = 2.0 * pi * random::uniform01(key, i, 3);
     }
     noise_key_ = random::mix(p.seed, 4);
+    // gains from a key of their own, so that a run without gain errors draws as before
+    gain_.assign(n, 0.0);
+    const std::uint64_t gain_key = random::mix(p.seed, 5);
+    if (p.errors.gain > 0.0)
+        for (std::size_t i = 0; i < n; ++i) gain_[i] = p.errors.gain * (2.0 * random::uniform01(gain_key, i, 0) - 1.0);
+}
+
+FloorSimulator::~FloorSimulator() = default;
+
+std::span<const PlateWalker> FloorSimulator::plate_walkers() const { return plate_walkers_; }
+
+std::vector<GestureEvent> FloorSimulator::gestures(double seconds) const
+{
+    std::vector<GestureEvent> out;
+    for (const Walker& w : walkers_)
+        for (const GestureEvent& e : w.gestures(seconds)) out.push_back(e);
+    for (const PlateWalker& w : plate_walkers_)
+        for (const GestureEvent& e : w.gestures(seconds)) out.push_back(e);
+    return out;
 }
 
 long FloorSimulator::frame_count() const
@@ -184,22 +202,35 @@ void FloorSimulator::frame(long n, std::span<float> out)
     if (out.size() != clean_.size()) throw std::invalid_argument("frame: wrong number of sensors");
     const double t = time_s(n);
     std::fill(tiles_.begin(), tiles_.end(), Footprint::TileSum{});
+    // A foot's truth: where it is and, in stance, what its sole put on the floor.
+    const auto record = [&](std::size_t k, const auto& fs, auto press) {
+        FootTruth& ft = feet_[k];
+        ft.pose = fs.pose;
+        ft.stance = fs.stance;
+        ft.body_force_n = fs.force_n;
+        ft.force_n = 0.0;
+        ft.centroid = {fs.pose.x_m, fs.pose.y_m};
+        ft.contact = false;
+        if (!fs.stance) return;
+        const Footprint::Load load = press();
+        ft.force_n = load.force_n;
+        ft.centroid = load.centroid;
+        ft.contact = load.samples_on_floor > 0;
+    };
     for (std::size_t w = 0; w < walkers_.size(); ++w) {
         const WalkerState st = walkers_[w].state(t);
         for (int side = 0; side < 2; ++side) {
             const FootState& fs = st.feet[static_cast<std::size_t>(side)];
-            FootTruth& ft = feet_[2 * w + static_cast<std::size_t>(side)];
-            ft.pose = fs.pose;
-            ft.stance = fs.stance;
-            ft.body_force_n = fs.force_n;
-            ft.force_n = 0.0;
-            ft.centroid = {fs.pose.x_m, fs.pose.y_m};
-            ft.contact = false;
-            if (!fs.stance) continue;
-            const Footprint::Load load = footprint_.press(geometry_, fs.pose, side, fs.force_n, fs.roll, tiles_);
-            ft.force_n = load.force_n;
-            ft.centroid = load.centroid;
-            ft.contact = load.samples_on_floor > 0;
+            record(2 * w + static_cast<std::size_t>(side), fs,
+                   [&] { return footprint_.press(geometry_, fs.pose, side, fs.force_n, fs.roll, tiles_); });
+        }
+    }
+    for (std::size_t w = 0; w < plate_walkers_.size(); ++w) {
+        const PlateState st = plate_walkers_[w].state(t);
+        for (int side = 0; side < 2; ++side) {
+            const PlateFoot& fs = st.feet[static_cast<std::size_t>(side)];
+            record(2 * w + static_cast<std::size_t>(side), fs,
+                   [&] { return plate_walkers_[w].sole().press(geometry_, fs, side, tiles_); });
         }
     }
     std::fill(clean_.begin(), clean_.end(), 0.0f);
@@ -220,7 +251,7 @@ void FloorSimulator::frame(long n, std::span<float> out)
         for (std::size_t k = 0; k < 2 && i + k < clean_.size(); ++k) {
             const std::size_t j = i + k;
             const double drift = drift_amp_[j] * (std::sin(drift_omega_[j] * t + drift_phase_[j]) - std::sin(drift_phase_[j]));
-            out[j] = static_cast<float>(clean_[j] + offset_[j] + drift + sigma * (k == 0 ? z0 : z1));
+            out[j] = static_cast<float>(clean_[j] * (1.0 + gain_[j]) + offset_[j] + drift + sigma * (k == 0 ? z0 : z1));
         }
     }
 }
