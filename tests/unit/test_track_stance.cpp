@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "alloc_count.hpp"
@@ -242,4 +243,20 @@ TEST(TrackStance, NamedConfigurations)
     bad.lag_s = 3.0;
     EXPECT_NE(niw::track::validate(bad), nullptr);
     EXPECT_THROW(StanceTracker(kFloor, bad), std::invalid_argument);
+}
+
+// Not a test: prints the figures of every script at 20 and 100 Hz as the bounds file wants
+// them (run with --gtest_also_run_disabled_tests --gtest_filter=*PrintFigures).
+TEST(TrackStance, DISABLED_PrintFigures)
+{
+    for (int s = 0; s <= static_cast<int>(FloorScript::slider); ++s) {
+        const auto script = static_cast<FloorScript>(s);
+        if (script == FloorScript::two_walkers) continue;
+        for (double rate : {20.0, 100.0}) {
+            const Figures f = evaluate(params(script, 8.0, rate, 3));
+            std::printf("%s %g: contact %.3f all %.3f smoothed %.3f / %.3f state %.3f wrong %d outside %d\n",
+                        niw::sim::script_name(script), rate, f.rms_contact, f.rms_all, f.smoothed_contact, f.smoothed_all,
+                        f.contact_state, f.wrong_labels, f.outside);
+        }
+    }
 }

@@ -5,9 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#ifdef NIW_STANCE_TRACE
-#include <cstdio>
-#endif
 
 #include "niw/util/curves.hpp"
 
@@ -161,12 +158,6 @@ FrameStatus StanceTracker::update(double t_s, std::span<const float> frame)
     last_t_ = t_s;
     if (!started_) return FrameStatus::waiting;
     fill(hyp_[static_cast<std::size_t>(shown_)], r, false, estimate_);
-#ifdef NIW_STANCE_TRACE
-    std::fprintf(stderr, "frame %.2f shown %d n %d labels", t_s, shown_, n_hyp_);
-    for (int i = 0; i < r.n; ++i) std::fprintf(stderr, " %d:%d", r.slot[static_cast<std::size_t>(i)], hyp_[static_cast<std::size_t>(shown_)].foot[static_cast<std::size_t>(r.slot[static_cast<std::size_t>(i)])]);
-    std::fprintf(stderr, " L %.2f,%.2f,%d R %.2f,%.2f,%d\n", estimate_.feet[0].x_m, estimate_.feet[0].y_m, estimate_.feet[0].contact,
-                 estimate_.feet[1].x_m, estimate_.feet[1].y_m, estimate_.feet[1].contact);
-#endif
     shown_copy_ = hyp_[static_cast<std::size_t>(shown_)];
     return FrameStatus::ok;
 }
@@ -263,14 +254,6 @@ void StanceTracker::branch(int slot)
             c.last_landed = slot;
         }
     }
-#ifdef NIW_STANCE_TRACE
-    std::fprintf(stderr, "t %.2f birth slot %d id %u at %.3f,%.3f:", t, slot, s.id, s.first.x_m, s.first.y_m);
-    for (int i = 0; i < n_scratch_ && i < 8; ++i)
-        std::fprintf(stderr, " [%d %.2f psi%s%.2f]", scratch_[static_cast<std::size_t>(i)].foot[static_cast<std::size_t>(slot)],
-                     scratch_[static_cast<std::size_t>(i)].log_score, scratch_[static_cast<std::size_t>(i)].psi_known ? "" : "?",
-                     scratch_[static_cast<std::size_t>(i)].psi);
-    std::fprintf(stderr, "\n");
-#endif
     prune();
     // The walker's swing time and stride, from the best labelling's step into this stance:
     // how long the foot was in the air, and how far it went of the mirrored step the causal
@@ -352,13 +335,6 @@ void StanceTracker::score_roll(int slot)
         c.psi = th;
         c.psi_known = true;
     }
-#ifdef NIW_STANCE_TRACE
-    std::fprintf(stderr, "t %.2f roll slot %d heading %.2f:", s.t_end, slot, th);
-    for (int i = 0; i < n_scratch_ && i < 8; ++i)
-        std::fprintf(stderr, " [%d %.2f]", scratch_[static_cast<std::size_t>(i)].foot[static_cast<std::size_t>(slot)],
-                     scratch_[static_cast<std::size_t>(i)].log_score);
-    std::fprintf(stderr, "\n");
-#endif
     prune();
 }
 
