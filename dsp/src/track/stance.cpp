@@ -132,6 +132,10 @@ FrameStatus StanceTracker::update(double t_s, std::span<const float> frame)
         s.t_end = t_s;
         const double d = dist(c.position, s.first);
         if (d > s.roll_m) s.roll_m = d, s.far = c.position;
+        if (!s.headed && s.roll_m >= config_.roll_full_m && s.roll_m <= config_.roll_max_m) {
+            s.headed = true;
+            score_heading(slot);
+        }
         if (!s.rolled && s.roll_m >= config_.score_roll_m && s.roll_m <= config_.roll_max_m) {
             s.rolled = true;
             score_roll(slot);
@@ -219,7 +223,9 @@ void StanceTracker::branch(int slot)
                 const Stance& o = stances_[static_cast<std::size_t>(k)];
                 if (k == slot || !o.live || o.t_start < walker_since_) continue;
                 if (h.foot[static_cast<std::size_t>(k)] == f) {
-                    if (!same_live) score += dist(s.first, o.cop) > config_.split_m ? 2 * config_.log_unreachable : config_.log_split;
+                    // A foot across a tile edge makes two contacts, heel and toe, close together.
+                    const double d = dist(s.first, o.cop), z = d / config_.split_sigma_m;
+                    if (!same_live) score += d > config_.split_m ? 2 * config_.log_unreachable : config_.log_split - 0.5 * z * z;
                     same_live = true;
                 } else if (other_live < 0 || o.force_n > stances_[static_cast<std::size_t>(other_live)].force_n) {
                     other_live = k;
@@ -334,6 +340,7 @@ void StanceTracker::score_roll(int slot)
         }
         c.psi = th;
         c.psi_known = true;
+        c.psi_from_labels = false;
     }
     prune();
 }
@@ -350,6 +357,21 @@ bool StanceTracker::same_recent(const Hypothesis& a, const Hypothesis& b, bool o
     for (int k = 0; k < kStances; ++k)
         if (stances_[static_cast<std::size_t>(k)].live && differ(static_cast<std::size_t>(k))) return false;
     return true;
+}
+
+// A roll's direction against each labelling's heading of the walker, where that heading came
+// from the labels (the feet side by side): a mirrored labelling has the walker facing back.
+void StanceTracker::score_heading(int slot)
+{
+    const Stance& s = stances_[static_cast<std::size_t>(slot)];
+    const double th = std::atan2(s.far.y_m - s.first.y_m, s.far.x_m - s.first.x_m);
+    n_scratch_ = 0;
+    for (int i = 0; i < n_hyp_; ++i) {
+        Hypothesis& c = scratch_[static_cast<std::size_t>(n_scratch_++)];
+        c = hyp_[static_cast<std::size_t>(i)];
+        if (c.psi_known && c.psi_from_labels) c.log_score += config_.heading_weight * std::cos(th - c.psi);
+    }
+    prune();
 }
 
 // Keeps the best labellings, one of each recent labelling.
@@ -415,6 +437,7 @@ void StanceTracker::update_headings()
         if (dist(l, r) < 0.1) continue;
         h.psi = std::atan2(l.y_m - r.y_m, l.x_m - r.x_m) - 1.5707963267948966;
         h.psi_known = true;
+        h.psi_from_labels = true;
     }
 }
 

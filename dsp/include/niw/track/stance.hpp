@@ -54,7 +54,8 @@ struct StanceConfig {
 
     // Motion (log-scores of a labelling at a stance's birth and when its roll shows heading).
     double split_m = 0.32;         // two contacts of one foot lie at most this far apart ...
-    double log_split = -3.0;       // ... and a foot making two contacts at once is this unlikely
+    double log_split = -3.0;       // ... and a foot making two contacts at once is this unlikely,
+    double split_sigma_m = 0.10;   // ... and less so the farther apart they are
     double reach_m = 1.2;          // the feet are never farther apart
     double swing_slack_m = 0.25;   // a foot lands within slack + speed x time in the air ...
     double swing_speed_mps = 5.0;  // ... of where it lifted
@@ -67,6 +68,10 @@ struct StanceConfig {
     double roll_heading_sigma_rad = 0.25;  // error of a heading read from one roll
     double psi_heading_sigma_rad = 0.5;    // of the walker's last heading (no roll yet)
     double side_width_m = 0.02;    // the logistic's centre: feet this far apart sideways
+    // A stance rolling forward (heel to toe) against the heading a labelling has given the
+    // walker (from which foot stands left of which) tells the labelling is mirrored: weight
+    // of cos(roll direction - that heading) once the roll reaches roll_full_m.
+    double heading_weight = 1.0;
     double score_roll_m = 0.13;    // the labelling is weighed once a stance has rolled this far (heel to
                                    // forefoot: earlier the load swings out to the lateral midfoot)
 
@@ -114,7 +119,8 @@ private:
         double roll_m = 0;             // |far - first|
         double travel_max_m = 0;       // the most the centre of pressure has been from first
         double force_n = 0;
-        bool rolled = false;           // roll_m has reached roll_full_m (its heading scored)
+        bool headed = false;           // roll_m has reached roll_full_m (its direction weighed)
+        bool rolled = false;           // roll_m has reached score_roll_m (its side weighed)
     };
     // One labelling: the foot (0 left, 1 right) of each stance in the table, and its score.
     struct Hypothesis {
@@ -122,6 +128,7 @@ private:
         double log_score = 0;
         double psi = 0;       // the walker's heading, once known
         bool psi_known = false;
+        bool psi_from_labels = false;  // psi came from the feet's places (not from a roll)
         int last_landed = -1; // the stance that began last (a table slot), or -1
     };
     struct FrameRecord {
@@ -141,6 +148,7 @@ private:
     void begin_stance(const floor::Contact& c, double t);
     void branch(int slot);
     void score_roll(int slot);
+    void score_heading(int slot);
     void prune();
     bool same_recent(const Hypothesis& a, const Hypothesis& b, bool old_only) const;
     void update_headings();
