@@ -132,8 +132,8 @@ FrameStatus StanceTracker::update(double t_s, std::span<const float> frame)
         s.t_end = t_s;
         const double d = dist(c.position, s.first);
         if (d > s.roll_m) s.roll_m = d, s.far = c.position;
-        if (!s.headed && s.roll_m >= config_.roll_full_m && s.roll_m <= config_.roll_max_m) {
-            s.headed = true;
+        if (!s.headed && s.stepped && s.roll_m >= config_.roll_full_m && s.roll_m <= config_.roll_max_m) {
+            s.headed = true;  // (a landing from a jump comes down on the toes: not weighed)
             score_heading(slot);
         }
         if (!s.rolled && s.roll_m >= config_.score_roll_m && s.roll_m <= config_.roll_max_m) {
@@ -168,6 +168,8 @@ FrameStatus StanceTracker::update(double t_s, std::span<const float> frame)
 
 void StanceTracker::begin_stance(const floor::Contact& c, double t)
 {
+    bool stepped = false;
+    for (const Stance& o : stances_) stepped = stepped || (o.live && o.t_start < t);
     Stance& s = stances_[static_cast<std::size_t>(next_slot_)];
     s = Stance{};
     s.id = c.id;
@@ -175,6 +177,7 @@ void StanceTracker::begin_stance(const floor::Contact& c, double t)
     s.live = true;
     s.first = s.cop = s.far = c.position;
     s.force_n = c.force_n;
+    s.stepped = stepped;
     next_slot_ = (next_slot_ + 1) % kStances;
 }
 

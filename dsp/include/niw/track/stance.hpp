@@ -120,6 +120,7 @@ private:
         double travel_max_m = 0;       // the most the centre of pressure has been from first
         double force_n = 0;
         bool headed = false;           // roll_m has reached roll_full_m (its direction weighed)
+        bool stepped = false;          // another stance was live when it began (a step, not a landing)
         bool rolled = false;           // roll_m has reached score_roll_m (its side weighed)
     };
     // One labelling: the foot (0 left, 1 right) of each stance in the table, and its score.
