@@ -1,3 +1,31 @@
-// script, rate, causal RMS contact, all, smoothed all (m), contact state, wrong labels:
-// filled from the figures measured (docs/tracking.md)
-{FloorScript::stand, 20.0, 0.10, 0.10, 0.10, 0.9, 10},
+// script, rate, bounds on: causal RMS with contact, over all frames, smoothed over all frames (m),
+// contact state (share of foot-frames), frames with wrong labels from the second footfall.
+// Measured (sim seed 3, 8 s; TrackStance.DISABLED_PrintFigures prints them) x 1.25 + 1 cm, the
+// contact state less 2 points, wrong labels x 1.5 + 3: regression bounds on the figures
+// reached, not the targets (docs/tracking.md has both).
+{FloorScript::cross, 20.0, 0.32, 0.55, 0.44, 0.78, 39},
+{FloorScript::cross, 100.0, 0.30, 0.54, 0.43, 0.77, 162},
+{FloorScript::diagonal, 20.0, 0.43, 0.59, 0.39, 0.65, 40},
+{FloorScript::diagonal, 100.0, 0.42, 0.58, 0.39, 0.63, 189},
+{FloorScript::turn, 20.0, 0.39, 0.55, 0.31, 0.83, 30},
+{FloorScript::turn, 100.0, 0.39, 0.54, 0.30, 0.83, 156},
+{FloorScript::stand, 20.0, 0.03, 0.03, 0.02, 0.98, 3},
+{FloorScript::stand, 100.0, 0.03, 0.03, 0.02, 0.98, 3},
+{FloorScript::one_foot, 20.0, 0.04, 0.04, 0.04, 0.97, 3},
+{FloorScript::one_foot, 100.0, 0.04, 0.06, 0.06, 0.97, 3},
+{FloorScript::crouch, 20.0, 0.03, 0.03, 0.03, 0.98, 3},
+{FloorScript::crouch, 100.0, 0.03, 0.03, 0.03, 0.98, 3},
+{FloorScript::jump, 20.0, 0.07, 0.07, 0.07, 0.96, 3},
+{FloorScript::jump, 100.0, 0.06, 0.06, 0.06, 0.97, 3},
+{FloorScript::shift, 20.0, 0.03, 0.03, 0.03, 0.98, 3},
+{FloorScript::shift, 100.0, 0.04, 0.04, 0.03, 0.98, 3},
+{FloorScript::pivot, 20.0, 0.06, 0.09, 0.03, 0.97, 3},
+{FloorScript::pivot, 100.0, 0.05, 0.09, 0.03, 0.97, 3},
+{FloorScript::slide, 20.0, 0.06, 0.10, 0.03, 0.97, 3},
+{FloorScript::slide, 100.0, 0.05, 0.09, 0.03, 0.97, 3},
+{FloorScript::tape, 20.0, 0.12, 0.20, 0.04, 0.96, 27},
+{FloorScript::tape, 100.0, 0.08, 0.17, 0.05, 0.96, 52},
+{FloorScript::arrow, 20.0, 0.05, 0.07, 0.03, 0.97, 3},
+{FloorScript::arrow, 100.0, 0.04, 0.07, 0.03, 0.97, 3},
+{FloorScript::slider, 20.0, 0.09, 0.14, 0.04, 0.97, 3},
+{FloorScript::slider, 100.0, 0.08, 0.15, 0.07, 0.97, 3},
