@@ -56,6 +56,13 @@ from --particles to --contact-stay below are the SIR filters' (they need one of 
   --smoothed          stance tracker: write the fixed-lag smoothed feet (one row per frame,
                       the same columns; the last frames with what the stream left)
   --lag S             the smoother's lag in seconds, 0 to 2 (default 0.5)
+  --ablate NAME[,NAME...]
+                      stance tracker: one part swapped for its plain form, to measure
+                      what it brings: labellings (1 labelling kept: greedy), heel-anchor
+                      (the centre of pressure as the midpoint), swing-prediction (a foot
+                      in the air held where it lifted), heading (no roll or step
+                      direction weighed against a labelling's heading), side (no left-of-
+                      right test)
   --truth T.csv       ground-truth feet (same columns, one row per frame, as `niw sim
                       floor --truth` writes): print the RMS position errors of seed Table
                       3.1 (per foot, frames with and without true contact, all frames;
@@ -135,6 +142,8 @@ struct Options {
     double lag_s = -1.0;   // --lag
     bool smoothed = false; // --smoothed
     std::string sir_option;  // the first SIR-only option given (refused with the stance tracker)
+    track::StanceConfig stance;  // --lag, --ablate
+    std::string ablated;
     track::SirConfig sir;
     std::vector<std::string> without;  // --without: improvements to switch off
     track::InitialPose init;
@@ -213,6 +222,21 @@ Options parse(int argc, char** argv)
         } else if (take_option(argc, argv, i, "--tracker", v)) {
             if (!track::parse_tracker(v, o.kind)) throw UsageError{"--tracker: '" + v + "' is not stance, seed or improved"};
             if (o.kind == track::TrackerKind::improved) set_improvements(o.sir, true, o.particles_given);
+        } else if (take_option(argc, argv, i, "--ablate", v)) {
+            std::size_t from = 0;
+            while (from <= v.size()) {
+                const std::size_t comma = std::min(v.find(',', from), v.size());
+                const std::string name = v.substr(from, comma - from);
+                if (name == "labellings") o.stance.hypotheses = 1;
+                else if (name == "heel-anchor") o.stance.heel_anchor = false;
+                else if (name == "swing-prediction") o.stance.swing_prediction = false;
+                else if (name == "heading") o.stance.heading_weight = o.stance.step_weight = 0.0;
+                else if (name == "side") o.stance.side_sigma_m = o.stance.roll_heading_sigma_rad = o.stance.psi_heading_sigma_rad = 1e9;
+                else
+                    throw UsageError{"--ablate: '" + name + "' is not labellings, heel-anchor, swing-prediction, heading or side"};
+                o.ablated += (o.ablated.empty() ? "" : ", ") + name;
+                from = comma + 1;
+            }
         } else if (a == "--smoothed") {
             o.smoothed = true;
         } else if (take_option(argc, argv, i, "--lag", v)) {
@@ -303,6 +327,8 @@ Options parse(int argc, char** argv)
     const bool sir = o.kind != track::TrackerKind::stance;
     if (!sir && !o.compare && !o.sir_option.empty())
         throw UsageError{o.sir_option + ": an option of the SIR filters; give --seed-filter or --improved first"};
+    if (sir && !o.ablated.empty()) throw UsageError{"--ablate: the stance tracker's parts (not the SIR filters')"};
+    if (o.lag_s >= 0) o.stance.lag_s = o.lag_s;
     if (sir && (o.smoothed || o.lag_s >= 0))
         throw UsageError{std::string(o.smoothed ? "--smoothed" : "--lag") + ": the stance tracker's smoother (the SIR filters have none)"};
     if (!have_in) throw UsageError{"no input: give a frames CSV, or - for stdin"};
@@ -337,9 +363,7 @@ Run run_tracker(const floor::Geometry& g, const Options& o, const track::Tracker
 {
     std::unique_ptr<track::FeetTracker> tracker;
     if (kind == track::TrackerKind::stance) {
-        track::StanceConfig c;
-        if (o.lag_s >= 0) c.lag_s = o.lag_s;
-        tracker = std::make_unique<track::StanceTracker>(g, c);
+        tracker = std::make_unique<track::StanceTracker>(g, o.stance);
     } else {
         track::SirConfig c = o.sir;
         set_improvements(c, kind == track::TrackerKind::improved, o.particles_given);
@@ -472,8 +496,9 @@ int track(int argc, char** argv)
     std::string without;
     for (const std::string& name : o.without) without += (without.empty() ? " without " : ", ") + name;
     if (stance)
-        std::fprintf(stderr, "niw track: frames %zu, skipped %ld, stance tracker%s, lag %g s\n", est.size(), skipped,
-                     o.smoothed ? " (smoothed)" : "", o.lag_s >= 0 ? o.lag_s : track::StanceConfig{}.lag_s);
+        std::fprintf(stderr, "niw track: frames %zu, skipped %ld, stance tracker%s, lag %g s%s%s\n", est.size(), skipped,
+                     o.smoothed ? " (smoothed)" : "", o.stance.lag_s, o.ablated.empty() ? "" : ", ablated: ",
+                     o.ablated.c_str());
     else
         std::fprintf(stderr, "niw track: frames %zu, skipped %ld, particles %d, seed %llu%s%s\n", est.size(), skipped,
                      o.sir.particles, static_cast<unsigned long long>(o.sir.seed), improved ? ", improved" : "",

@@ -111,6 +111,8 @@ print(f"faithful {f:.3f} m, stance {s:.3f} m, smoothed {m:.3f} m")
 assert s < f / 2 and m < s, (f, s, m)
 PY
 check "--compare prints the stance tracker's columns too" grep -q "stance smoothed" "$work/table_c.txt"
+"$niw" track "$work/frames.csv" --ablate labellings,heel-anchor -o "$work/feet_ab.csv" 2>"$work/ab.txt"
+check "--ablate: named on stderr, other feet" sh -c "grep -q 'ablated: labellings, heel-anchor' '$work/ab.txt' && ! cmp -s '$work/feet_s.csv' '$work/feet_ab.csv'"
 
 # --without: one improvement off, named in the summary, other feet
 "$niw" track "$work/frames.csv" --improved --particles 500 -o "$work/imp.csv" 2>/dev/null
@@ -143,6 +145,8 @@ bad "an SIR option with the stance tracker" "$work/frames.csv" --particles 100
 bad "--smoothed with an SIR filter" "$work/frames.csv" --seed-filter --smoothed
 bad "--lag out of range" "$work/frames.csv" --lag 3
 bad "unknown tracker" "$work/frames.csv" --tracker bogus
+bad "--ablate an unknown part" "$work/frames.csv" --ablate bogus
+bad "--ablate with an SIR filter" "$work/frames.csv" --seed-filter --ablate side
 { head -1 "$work/frames.csv"; sed -n 30p "$work/frames.csv"; sed -n 20p "$work/frames.csv"; sed -n 31p "$work/frames.csv"; } >"$work/back.csv"
 "$niw" track "$work/back.csv" --seed-filter -o "$work/back_out.csv" 2>"$work/err.txt"
 check "time going backwards: exit 0, frame skipped" sh -c "test \$? -eq 0 && grep -q 'skipped 1' '$work/err.txt'"

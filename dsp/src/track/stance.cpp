@@ -240,6 +240,15 @@ void StanceTracker::branch(int slot)
                 const double gap = t - p.t_end;
                 if (dist(s.first, p.cop) > config_.swing_slack_m + config_.swing_speed_mps * gap) score += config_.log_unreachable;
             }
+            if (!same_live && prev >= 0 && h.psi_known && h.psi_from_labels) {
+                // People step forwards more than backwards: a step against the heading the
+                // labelling gives the walker (from which foot stands left) is less likely.
+                const Stance& p = stances_[static_cast<std::size_t>(prev)];
+                const double dx = s.first.x_m - p.cop.x_m, dy = s.first.y_m - p.cop.y_m, d = std::hypot(dx, dy);
+                if (d > config_.step_min_m)
+                    score += config_.step_weight * std::min(1.0, d / (2 * config_.step_min_m)) *
+                             (dx * std::cos(h.psi) + dy * std::sin(h.psi)) / d;
+            }
             if (other_live < 0 && !same_live && prev >= 0 && t - stances_[static_cast<std::size_t>(prev)].t_end < 2.0) {
                 // Nothing on the floor (a jump, a hop): each foot comes down near where it left.
                 const double d = dist(s.first, stances_[static_cast<std::size_t>(prev)].cop) / config_.flight_sigma_m;

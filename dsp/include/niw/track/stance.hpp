@@ -72,6 +72,9 @@ struct StanceConfig {
     // walker (from which foot stands left of which) tells the labelling is mirrored: weight
     // of cos(roll direction - that heading) once the roll reaches roll_full_m.
     double heading_weight = 1.0;
+    // The same for a step's direction (from the foot's last stance, at least step_min_m).
+    double step_weight = 1.0;
+    double step_min_m = 0.15;
     double score_roll_m = 0.13;    // the labelling is weighed once a stance has rolled this far (heel to
                                    // forefoot: earlier the load swings out to the lateral midfoot)
 
