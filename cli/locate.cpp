@@ -15,6 +15,7 @@
 
 #include "common.hpp"
 #include "niw/io/text.hpp"
+#include "niw/pavement/calibrate.hpp"
 #include "niw/pavement/detector.hpp"
 #include "niw/pavement/library.hpp"
 #include "niw/pavement/localizer.hpp"
@@ -26,6 +27,7 @@ namespace niw::cli {
 namespace {
 
 const char kUsage[] = R"(usage: niw locate --footprints DIR [options] REC.wav
+       niw locate --footprints DIR --calibrate
 
 Finds the footsteps in a recording of the pavement's accelerometers and locates each by
 the time-reversal method of seed section 6: the window around each step is cross-
@@ -33,15 +35,30 @@ correlated (band-limited, normalised, peak over lags) with every footprint of th
 DIR, channel by channel, and each tile is scored from its four corners' footprints and
 the sensors (seed 6.3). Writes one row per step:
 t,x,y,row,col,line,level,score
-(t the step's onset, s; x, y the winning tile's centre, m; row, col the tile; line = row
-+ 1, line 1 on the boundary; level the warning level of the line; score the tile's
-combined correlation, 0 to 1). Steps outside the monitored area land on the nearest edge
-tile.
+(t the step's onset, s; x, y the step's position, m, interpolated from the scores of the
+corners around the winning tile and kept inside it; row, col the tile; line = row + 1,
+line 1 on the boundary; level the warning level of the line; score the tile's combined
+correlation, 0 to 1). Steps outside the monitored area land on the nearest edge tile.
+With a scattered library (file,x,y) x, y come from the best-matching points and row, col,
+line and level are -1.
+
+Whenever a library is loaded it is calibrated from its own taps (docs/pavement.md): the
+band, lags, window, whitening, estimator and outside threshold are chosen by leaving each
+corner (and each take) out and locating it with the rest; one line on stderr says what
+was chosen and the cross-validated figures. An option given below fixes that setting.
 
   REC.wav             the recording: one channel per accelerometer, the footprints'
                       channels and rate (any libsndfile format); - for stdin
-  --footprints DIR    the footprint library: DIR/footprints.csv (file,row,col,x,y) and
-                      the WAVs it names (CONTRACTS.md section 3)
+  --footprints DIR    the footprint library: DIR/footprints.csv (file,row,col,x,y for a
+                      grid of corners, or file,x,y for scattered points) and the WAVs it
+                      names (docs/pavement.md)
+  --calibrate         calibrate and report only (no REC.wav needed; with one, the same as
+                      without this option)
+  --no-calibrate      locate with the built-in defaults (those suit the simulated 12 cm
+                      slab of `niw sim pavement` and 0.5-0.6 m tiles)
+  --outside-below X   a step whose best tile scores below X is outside the area and goes
+                      to the nearest edge tile (0: never)
+  --centre            x, y the winning tile's centre (the best point's, scattered)
   -o OUT              write the CSV to OUT (default: stdout)
   --estimator NAME    how a tile's score combines corners and sensors (seed 6.3):
                       median-of-corner-means (default; seed Figure 6.5: the median over
@@ -58,15 +75,14 @@ tile.
   --confidence        append a column confidence (1 - runner-up / best tile score)
   --levels L1,L2,...  warning level of line 1, 2, ...; later lines 0 (default 3,3,2,2,1,1)
 
-Correlation (the defaults suit the simulated 12 cm slab and 0.5-0.6 m tiles: bending
-wavelengths of 1.4-4 m):
-  --band LO,HI        band in Hz (default 40,400)
-  --max-lag S         lags searched either side, s (default 0.005)
+Correlation (chosen by the calibration; the built-in defaults in brackets):
+  --band LO,HI        band in Hz (40,400)
+  --max-lag S         lags searched either side, s (0.005)
   --signed            peak of NCC instead of |NCC|
   --whiten HZ         whiten the spectra (the channels' summed power smoothed over HZ)
-                      before correlating (default 0: off)
+                      before correlating (0: off)
 Detection (the same settings cut the footprints' windows):
-  --window N          samples per step window (default 4096)
+  --window N          samples per step window (4096; calibrated)
   --pre-trigger N     of them before the onset (default 256)
   --threshold R       short-term energy over the noise floor to trigger (default 20)
   --rise R            short-term over long-term energy to trigger (default 4)
@@ -74,15 +90,18 @@ Detection (the same settings cut the footprints' windows):
   --help              this text
 
 Bad input (a library with differing rates or channels, a missing file, a hole in the
-grid; a recording with other channels or rate, or samples that are not finite) gives a
-one-line error naming the file or corner and a non-zero exit.
+grid, a silent channel; a recording with other channels or rate, or samples that are not
+finite) gives a one-line error naming the file, channel or corner and a non-zero exit.
+Taps at the first sample or late in a long file, any gain, DC offsets and a few clipped
+samples are fine.
 )";
 
 struct Options {
     std::string footprints, in, out, truth;
     pavement::LibraryConfig lib;
     pavement::LocalizerConfig loc;
-    bool confidence = false;
+    pavement::CalibrationFixed fixed;
+    bool confidence = false, calibrate_only = false, no_calibrate = false;
 };
 
 std::vector<double> parse_list(const std::string& option, const std::string& v)
@@ -118,11 +137,23 @@ Options parse(int argc, char** argv)
                                  "' is not median-of-corner-means, median-of-corner-medians, mean-of-sensor-medians or "
                                  "median-of-sensor-medians"};
             o.loc.estimator = *e;
+            o.fixed.estimator = true;
         } else if (a == "--confidence") {
             o.confidence = true;
+        } else if (a == "--calibrate") {
+            o.calibrate_only = true;
+        } else if (a == "--no-calibrate") {
+            o.no_calibrate = true;
+        } else if (a == "--centre") {
+            o.loc.interpolate_position = false;
+        } else if (take_option(argc, argv, i, "--outside-below", v)) {
+            o.loc.outside_below = parse_finite("--outside-below", v);
+            if (!(o.loc.outside_below >= 0 && o.loc.outside_below <= 1)) throw UsageError{"--outside-below: '" + v + "' is not 0 to 1"};
+            o.fixed.outside = true;
         } else if (take_option(argc, argv, i, "--whiten", v)) {
             o.loc.whiten_hz = parse_finite("--whiten", v);
             if (!(o.loc.whiten_hz >= 0 && o.loc.whiten_hz <= 1000)) throw UsageError{"--whiten: '" + v + "' is not 0 to 1000 Hz"};
+            o.fixed.whiten = true;
         } else if (a == "--signed") {
             o.loc.signed_peak = true;
         } else if (take_option(argc, argv, i, "--levels", v)) {
@@ -136,13 +167,16 @@ Options parse(int argc, char** argv)
             if (b.size() != 2 || !(b[0] >= 0 && b[1] > b[0])) throw UsageError{"--band: '" + v + "' is not LO,HI with 0 <= LO < HI"};
             o.loc.band_lo_hz = b[0];
             o.loc.band_hi_hz = b[1];
+            o.fixed.band = true;
         } else if (take_option(argc, argv, i, "--max-lag", v)) {
             o.lib.max_lag_s = parse_finite("--max-lag", v);
             if (!(o.lib.max_lag_s >= 0 && o.lib.max_lag_s <= 10)) throw UsageError{"--max-lag: '" + v + "' is not 0 to 10 s"};
+            o.fixed.lag = true;
         } else if (take_option(argc, argv, i, "--window", v)) {
             const long n = parse_integer("--window", v);
             if (n < 16 || n > (1 << 20)) throw UsageError{"--window: '" + v + "' is not 16 to 1048576"};
             o.lib.detector.window = static_cast<int>(n);
+            o.fixed.window = true;
         } else if (take_option(argc, argv, i, "--pre-trigger", v)) {
             const long n = parse_integer("--pre-trigger", v);
             if (n < 0 || n > (1 << 20)) throw UsageError{"--pre-trigger: '" + v + "' is not 0 to 1048576"};
@@ -158,7 +192,9 @@ Options parse(int argc, char** argv)
         }
     }
     if (o.footprints.empty()) throw UsageError{"no footprint library: give --footprints DIR"};
-    if (!have_in) throw UsageError{"no recording: give REC.wav, or - for stdin"};
+    if (!have_in && !o.calibrate_only) throw UsageError{"no recording: give REC.wav, or - for stdin"};
+    if (o.calibrate_only && o.no_calibrate) throw UsageError{"--calibrate and --no-calibrate: one or the other"};
+    if (have_in) o.calibrate_only = false;
     return o;
 }
 
@@ -171,12 +207,33 @@ struct TrueStep {
     double t = 0.0, x = 0.0, y = 0.0;
     bool inside = false;
     int row = 0, col = 0;
+    int point = -1;  // scattered: the nearest point
 };
+
+int nearest_point(const pavement::FootprintLibrary& lib, double x, double y)
+{
+    int best = 0;
+    for (int q = 1; q < lib.points(); ++q)
+        if (std::hypot(lib.corner_x(q) - x, lib.corner_y(q) - y) < std::hypot(lib.corner_x(best) - x, lib.corner_y(best) - y)) best = q;
+    return best;
+}
+
+double quantile(std::vector<double> v, double q)
+{
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    return v[static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)))];
+}
 
 // The tile a true step belongs to: the one whose corners' bounding box is nearest (0:
 // containing it; ties by the distance to the centre).
 void expected_tile(const pavement::FootprintLibrary& lib, TrueStep& s)
 {
+    if (lib.scattered()) {
+        s.point = nearest_point(lib, s.x, s.y);
+        s.inside = true;
+        return;
+    }
     double best_d = 1e300, best_c = 1e300;
     s.inside = false;
     for (int r = 0; r < lib.lines(); ++r)
@@ -222,8 +279,29 @@ std::vector<TrueStep> read_truth(const std::string& path, const pavement::Footpr
     return out;
 }
 
+// A scattered library: the best point and the position against the nearest point.
+void score_points(const pavement::FootprintLibrary& lib, const std::vector<Located>& found, const std::vector<TrueStep>& truth,
+                  const std::vector<int>& match, int sel)
+{
+    long n = 0, best_ok = 0, pos_ok = 0;
+    std::vector<double> err;
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+        if (match[i] < 0) continue;
+        const pavement::StepEstimate& e = found[static_cast<std::size_t>(match[i])].e[sel];
+        ++n;
+        best_ok += e.point == truth[i].point;
+        pos_ok += nearest_point(lib, e.x_m, e.y_m) == truth[i].point;
+        err.push_back(std::hypot(e.x_m - truth[i].x, e.y_m - truth[i].y));
+    }
+    std::fprintf(stderr,
+                 "scattered library (%d points): best point the nearest %ld of %ld (%.1f%%), position nearest the nearest point %ld "
+                 "of %ld; position error median %.1f cm, 90th percentile %.1f cm\n",
+                 lib.points(), best_ok, n, n ? 100.0 * static_cast<double>(best_ok) / static_cast<double>(n) : 0.0, pos_ok, n,
+                 100.0 * quantile(err, 0.5), 100.0 * quantile(err, 0.9));
+}
+
 // Accuracy against the truth, each estimator; printed to stderr.
-void score(const std::vector<Located>& found, const std::vector<TrueStep>& truth)
+void score(const pavement::FootprintLibrary& lib, const std::vector<Located>& found, const std::vector<TrueStep>& truth, int sel)
 {
     std::vector<int> match(truth.size(), -1);
     std::vector<bool> used(found.size(), false);
@@ -248,6 +326,10 @@ void score(const std::vector<Located>& found, const std::vector<TrueStep>& truth
                  "false steps %ld\n",
                  truth.size(), inside, outside, found.size(), pct(matched, static_cast<long>(truth.size())), matched, truth.size(),
                  false_steps);
+    if (lib.scattered()) {
+        score_points(lib, found, truth, match, sel);
+        return;
+    }
     std::fprintf(stderr, "%-26s %12s %14s %11s %13s %12s %11s\n", "estimator", "line exact", "within 1 line", "tile exact",
                  "outside: line", "outside: tile", "mean score");
     for (int k = 0; k < 4; ++k) {
@@ -272,6 +354,17 @@ void score(const std::vector<Located>& found, const std::vector<TrueStep>& truth
                      pct(tile_ok, in_m), pct(out_line, out_m), pct(out_tile, out_m), matched ? sum / static_cast<double>(matched) : 0.0);
     }
     std::fprintf(stderr, "(inside: %ld matched steps; outside: %ld, scored against the nearest edge tile)\n", in_m, out_m);
+    std::vector<double> err, centre;
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+        if (match[i] < 0 || !truth[i].inside) continue;
+        const pavement::StepEstimate& e = found[static_cast<std::size_t>(match[i])].e[sel];
+        err.push_back(std::hypot(e.x_m - truth[i].x, e.y_m - truth[i].y));
+        centre.push_back(std::hypot(e.centre_x_m - truth[i].x, e.centre_y_m - truth[i].y));
+    }
+    std::fprintf(stderr,
+                 "position inside (%s): error median %.1f cm, 90th percentile %.1f cm (the tile's centre: %.1f / %.1f cm)\n",
+                 std::string(pavement::estimator_name(pavement::kEstimators[sel])).c_str(), 100.0 * quantile(err, 0.5),
+                 100.0 * quantile(err, 0.9), 100.0 * quantile(centre, 0.5), 100.0 * quantile(centre, 0.9));
 }
 
 }  // namespace
@@ -280,8 +373,16 @@ int locate(int argc, char** argv)
 {
     if (help_requested(argc, argv, kUsage)) return 0;
     Options o = parse(argc, argv);
-    const auto lib = pavement::FootprintLibrary::load(o.footprints, o.lib);
+    auto lib = pavement::FootprintLibrary::load(o.footprints, o.lib);
     if (const char* why = pavement::validate(o.loc, lib->rate_hz())) throw UsageError{why};
+    if (!o.no_calibrate) {
+        const pavement::Calibration cal = pavement::calibrate(lib, o.loc, o.fixed);
+        std::fprintf(stderr, "niw locate: %s\n", cal.summary().c_str());
+        lib = cal.calibrated;
+        o.loc = cal.localizer;
+        if (o.calibrate_only) return 0;
+    }
+    if (lib->clipped() > 0) std::fprintf(stderr, "niw locate: %zu clipped samples in the footprints (kept)\n", lib->clipped());
     pavement::Localizer loc(lib, o.loc);
 
     const pavement::Audio rec = pavement::read_audio(o.in);
@@ -342,7 +443,7 @@ int locate(int argc, char** argv)
     close_file(out);
     if (!ok) throw std::runtime_error("cannot write '" + (o.out.empty() ? std::string("-") : o.out) + "': " + std::strerror(errno));
     if (det.dropped() > 0) std::fprintf(stderr, "niw locate: %llu steps dropped (windows in flight)\n", static_cast<unsigned long long>(det.dropped()));
-    if (!o.truth.empty()) score(found, truth);
+    if (!o.truth.empty()) score(*lib, found, truth, sel);
     return 0;
 }
 

@@ -107,12 +107,13 @@ void StepDetector::sample(const float* in)
     silent_run_ = e <= cfg_.min_energy ? silent_run_ + 1 : 0;
     if (silent_run_ >= warmup_n_) {
         warm_start_ = n_ + 1;
+        primed_ = false;
         warm_sum_ = 0.0;
         mins_count_ = 0;
         sub_min_ = std::numeric_limits<double>::infinity();
         sub_pos_ = 0;
     }
-    if (n_ - warm_start_ < warmup_n_ && silent_run_ == 0) {
+    if (!primed_ && n_ - warm_start_ < warmup_n_ && silent_run_ == 0) {
         warm_sum_ += e;
         if (n_ - warm_start_ + 1 == warmup_n_) sta_ = lta_ = warm_sum_ / static_cast<double>(warmup_n_);
         if (pre_ > 0)
@@ -200,6 +201,15 @@ void StepDetector::complete(Slot& s)
     s.info.valid = std::min(s.cut, static_cast<int>(window_));
     s.info.samples = std::span<const float>(s.data.get(), window_ * static_cast<std::size_t>(channels_));
     s.state.store(kReady, std::memory_order_release);
+}
+
+void StepDetector::prime(double noise_energy)
+{
+    if (n_ != 0 || !(noise_energy >= 0.0) || !std::isfinite(noise_energy)) return;
+    sta_ = lta_ = floor_ = noise_energy;
+    std::fill(std::begin(mins_), std::end(mins_), noise_energy);
+    mins_count_ = 8;
+    primed_ = true;
 }
 
 void StepDetector::finish()

@@ -166,7 +166,8 @@ Localizer::Localizer(std::shared_ptr<const FootprintLibrary> lib, const Localize
     tiles_.assign(static_cast<std::size_t>(lines * cols), 0.0);
 
     // The outside band: its bins, correlation length, band-weighted conjugated footprints.
-    if (c.outside_below > 0.0) {
+    point_scores_.assign(static_cast<std::size_t>(corners_), 0.0);
+    if (c.outside_below > 0.0 && !lib_->scattered()) {
         const double ohi = std::min(c.outside_band_hi_hz, rate / 2);
         ob_.k0 = static_cast<std::size_t>(std::floor(c.outside_band_lo_hz * static_cast<double>(p_) / rate));
         ob_.k1 = std::min(p_ / 2, static_cast<std::size_t>(std::ceil(ohi * static_cast<double>(p_) / rate)));
@@ -257,15 +258,20 @@ std::size_t Localizer::correlate(std::span<const float> window)
     for (std::size_t s = 0; s < ch; ++s) {
         double* in = fwd_->in();
         const float* w = window.data() + s * win_;
+        double mean = 0.0;
         for (std::size_t t = 0; t < win_; ++t) {
             const float v = w[t];
             if (std::isfinite(v)) {
                 in[t] = v;
+                mean += v;
             } else {
                 in[t] = 0.0;
                 ++bad;
             }
         }
+        // A DC offset (ADC counts on a bias) would leak into the band through the window.
+        mean /= static_cast<double>(win_);
+        for (std::size_t t = 0; t < win_; ++t) in[t] -= mean;
         std::fill(in + win_, in + p_, 0.0);
         fwd_->run();
         const std::complex<double>* x = fwd_->out();
@@ -416,6 +422,7 @@ int warning_level(const LocalizerConfig& c, int line)
 
 StepEstimate Localizer::estimate(Estimator e)
 {
+    if (lib_->scattered()) return estimate_point();
     const std::size_t ch = static_cast<std::size_t>(sensors_), nc = static_cast<std::size_t>(corners_);
     std::size_t best = 0;
     for (std::size_t t = 0; t < tiles_.size(); ++t) {
@@ -434,8 +441,6 @@ StepEstimate Localizer::estimate(Estimator e)
     r.col = static_cast<int>(best) % cols;
     r.line = r.row + 1;
     r.level = warning_level(cfg_, r.line);
-    r.x_m = tile_x_[best];
-    r.y_m = tile_y_[best];
     r.score = tiles_[best];
     r.confidence = r.score > 0.0 ? std::clamp(1.0 - second / r.score, 0.0, 1.0) : 0.0;
     if (ob_.inv && r.score < cfg_.outside_below && !edge_tiles_.empty()) {
@@ -454,11 +459,11 @@ StepEstimate Localizer::estimate(Estimator e)
         r.col = static_cast<int>(edge) % cols;
         r.line = r.row + 1;
         r.level = warning_level(cfg_, r.line);
-        r.x_m = tile_x_[edge];
-        r.y_m = tile_y_[edge];
         r.score = tiles_[edge];
         r.outside = true;
+        best = edge;
     }
+    tile_position(best, r);
     return r;
 }
 

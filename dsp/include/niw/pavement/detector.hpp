@@ -68,6 +68,10 @@ public:
     void process_interleaved(std::span<const float> interleaved);
     // End of input: windows still filling are completed with zeros.
     void finish();
+    // Before the first process(): no warm-up; the envelopes and the noise floor start at
+    // `noise_energy` (summed squared samples), so that a tap at the very first sample is
+    // found (a trimmed footprint recording has no quiet lead-in to learn the floor from).
+    void prime(double noise_energy);
 
     // Consumer side: the oldest completed window (nullptr if none), valid until pop().
     const StepWindow* front();
@@ -119,6 +123,7 @@ private:
     std::uint64_t silent_run_ = 0;       // samples of digital silence in a row
     std::uint64_t last_onset_ = 0;
     bool any_onset_ = false;
+    bool primed_ = false;                // prime(): no warm-up at the start
     std::uint64_t next_sequence_ = 0;
     std::uint64_t consumer_sequence_ = 0;
     std::atomic<std::uint64_t> onsets_{0}, dropped_{0}, nonfinite_{0};

@@ -87,7 +87,12 @@ struct LocalizerConfig {
     double outside_band_lo_hz = 10.0;
     double outside_band_hi_hz = 40.0;
     double outside_weight = 1.0;
-    // Warning level per line (line 1 first; CONTRACTS.md section 3's default); lines past
+    // The step's position within its tile (or among scattered points): the peak of a
+    // paraboloid fitted to the corners' scores around the best tile (its 4 x 4 corners),
+    // kept inside the tile; among points, the score-weighted mean of the best three. Off:
+    // the tile's centre (a scattered library: the best point).
+    bool interpolate_position = true;
+    // Warning level per line (line 1 first; the default of docs/pavement.md); lines past
     // the end have level 0.
     std::vector<int> level_by_line = {3, 3, 2, 2, 1, 1};
 };
@@ -103,10 +108,12 @@ double tile_score(Estimator e, std::span<double> s, std::size_t sensors);
 int warning_level(const LocalizerConfig& c, int line);
 
 struct StepEstimate {
-    int row = 0, col = 0;  // the tile
-    int line = 1;          // row + 1 (line 1 touches the boundary)
-    int level = 0;
-    double x_m = 0.0, y_m = 0.0;  // the tile's centre (mean of its corners)
+    int row = 0, col = 0;  // the tile (-1 in a scattered library)
+    int line = 1;          // row + 1 (line 1 touches the boundary; -1 scattered)
+    int level = 0;         // -1 scattered
+    double x_m = 0.0, y_m = 0.0;  // the interpolated position (see interpolate_position)
+    double centre_x_m = 0.0, centre_y_m = 0.0;  // the tile's centre, or the best point
+    int point = -1;        // scattered: the best-matching point (library.takes() index)
     double score = 0.0;           // the tile's combined NCC
     // 1 - runner-up / best: 0 when another tile scores as well, towards 1 when clear.
     double confidence = 0.0;
@@ -145,6 +152,12 @@ public:
         return out_scores_.empty() ? 0.0 : out_scores_[static_cast<std::size_t>(sensor * corners_ + corner)];
     }
     std::span<const double> tile_scores() const { return tiles_; }
+    // One footprint's peak NCC with the last correlate()'s window on one sensor (before
+    // the takes are averaged; valid until the next estimate() of an outside step).
+    double footprint_peak(int footprint, int sensor) const
+    {
+        return peaks_[static_cast<std::size_t>(footprint) * static_cast<std::size_t>(sensors_) + static_cast<std::size_t>(sensor)];
+    }
     // The peak NCC of one channel of a window against one footprint's (in correlate(),
     // exposed for tests): the window channel must have been loaded by correlate().
     double ncc_peak(int channel, int footprint);
@@ -159,6 +172,9 @@ public:
 private:
     // Whitening (optional), band weights and band energies of ch x nb spectrum bins.
     void shape(std::complex<double>* bins, double* energy);
+    double corner_median(int corner);  // median over sensors of scores_ (uses gather_)
+    void tile_position(std::size_t tile, StepEstimate& r);
+    StepEstimate estimate_point();
 
     std::shared_ptr<const FootprintLibrary> lib_;
     LocalizerConfig cfg_;
@@ -180,6 +196,7 @@ private:
     std::vector<double> tiles_;                  // [tile]
     std::vector<int> tile_corners_;              // [tile][4]
     std::vector<double> tile_x_, tile_y_;
+    std::vector<double> point_scores_;           // scattered: [point]
     // The outside band (allocated only when outside_below > 0).
     struct OutsideBand {
         std::size_t k0 = 0, k1 = 0, m = 0, lags = 0;
