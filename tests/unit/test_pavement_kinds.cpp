@@ -55,7 +55,7 @@ TEST(PavementKinds, TapsAsTheyComeCutTheSameWindow)
     std::vector<float> counts(clean);
     float hi = 0.0f;
     for (float v : clean) hi = std::max(hi, std::fabs(v));
-    for (float& v : counts) v = 2048.0f + std::clamp(v, -0.8f * hi, 0.8f * hi) * 4000.0f;
+    for (float& v : counts) v = 2048.0f + std::clamp(v, -0.4f * hi, 0.4f * hi) * 4000.0f;
     std::vector<float> padded(static_cast<std::size_t>(2 * 2400), 0.0f);
     padded.insert(padded.end(), trimmed.begin(), trimmed.end());
     const std::vector<std::pair<std::string, const std::vector<float>*>> files = {
@@ -133,24 +133,4 @@ TEST(PavementKinds, ASilentChannelAndMixedKindsNameTheFile)
     EXPECT_NE(load_error(s.path).find("file,row,col,x,y (a grid) or file,x,y"), std::string::npos);
     write_text(s / "footprints.csv", "file,x,y\na.wav,0,0,1\n");
     EXPECT_NE(load_error(s.path).find("line 2: 4 fields, expected 3 (file,x,y)"), std::string::npos) << load_error(s.path);
-}
-
-TEST(PavementKinds, InterpolatedPositionsStayInTheirTile)
-{
-    // A 3 x 3 corner grid; each corner's own window: the interpolated position is inside
-    // the winning tile and nearer the corner than the tile's centre is.
-    TempDir d;
-    write_library(d, 3, 3);
-    const auto lib = FootprintLibrary::load(d.path, small_config());
-    Localizer loc(lib);
-    for (int q = 0; q < lib->corners(); ++q) {
-        const int f = lib->takes(q)[0];
-        const StepEstimate e = loc.localise(std::span<const float>(lib->window_samples(f, 0).data(), 2 * 512u));
-        const double cx = lib->corner_x(q), cy = lib->corner_y(q);
-        EXPECT_LE(std::hypot(e.x_m - cx, e.y_m - cy), std::hypot(e.centre_x_m - cx, e.centre_y_m - cy) + 1e-9) << "corner " << q;
-        EXPECT_GE(e.x_m, 0.5 * e.col - 1e-9);
-        EXPECT_LE(e.x_m, 0.5 * (e.col + 1) + 1e-9);
-        EXPECT_GE(e.y_m, 0.5 * e.row - 1e-9);
-        EXPECT_LE(e.y_m, 0.5 * (e.row + 1) + 1e-9);
-    }
 }

@@ -99,6 +99,7 @@ TEST(PavementLocalizer, FullBandNccEqualsTheDirectTimeDomainComputation)
     c.taper = 0.0;
     c.oversample = 1;
     c.interpolate = false;
+    c.remove_dc = false;  // the formula below, as it stands
     Localizer loc(lib, c);
     ASSERT_EQ(loc.correlation_length(), lib->fft_size());  // no decimation at full band
     const std::vector<float> w = random_window(2, 3);
@@ -181,8 +182,12 @@ TEST(PavementLocalizer, AFootprintsOwnWindowScoresOneAtItsCorner)
         EXPECT_TRUE(e.row == f.row || e.row == f.row - 1) << i;
         EXPECT_TRUE(e.col == f.col || e.col == f.col - 1) << i;
         EXPECT_EQ(e.line, e.row + 1);
-        EXPECT_DOUBLE_EQ(e.x_m, 0.5 * e.col + 0.25);
-        EXPECT_DOUBLE_EQ(e.y_m, 0.5 * e.row + 0.25);
+        EXPECT_DOUBLE_EQ(e.centre_x_m, 0.5 * e.col + 0.25);
+        EXPECT_DOUBLE_EQ(e.centre_y_m, 0.5 * e.row + 0.25);
+        EXPECT_GE(e.x_m, 0.5 * e.col);  // the interpolated position: inside the tile
+        EXPECT_LE(e.x_m, 0.5 * e.col + 0.5);
+        EXPECT_GE(e.y_m, 0.5 * e.row);
+        EXPECT_LE(e.y_m, 0.5 * e.row + 0.5);
         EXPECT_GE(e.confidence, 0.0);
         EXPECT_LE(e.confidence, 1.0);
     }

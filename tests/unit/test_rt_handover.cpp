@@ -89,7 +89,8 @@ TEST(RtHandover, PublishingFasterThanTakingFreesEveryObjectOnce)
             h.publish(std::make_unique<Counted>(&alive, i));
             if (i % 3 == 0) std::this_thread::yield();
         }
-        for (int k = 0; k < 1000 && h.active() && h.active()->id != 1999; ++k) {
+        // Until the audio side has taken the last (bounded: a stuck hand-over fails below).
+        for (int k = 0; k < 2000000 && !(h.active() && h.active()->id == 1999); ++k) {
             h.collect();
             std::this_thread::yield();
         }

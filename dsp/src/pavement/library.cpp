@@ -237,6 +237,14 @@ void FootprintLibrary::cut()
             if (f >= frames) break;
             for (std::size_t c = 0; c < ch; ++c) windows_[(i * ch + c) * win + k] = g.samples[f * ch + c];
         }
+        // Zero mean, as the localizer makes each step's window (LocalizerConfig::remove_dc).
+        for (std::size_t c = 0; c < ch; ++c) {
+            float* w = &windows_[(i * ch + c) * win];
+            double mean = 0.0;
+            for (std::size_t k = 0; k < win; ++k) mean += w[k];
+            mean /= static_cast<double>(win);
+            for (std::size_t k = 0; k < win; ++k) w[k] = static_cast<float>(w[k] - mean);
+        }
     }
     // Spectra of the zero-padded windows: long enough for lags up to +-max_lag without
     // wrapping round (circular correlation of two windows of N equals the linear one for

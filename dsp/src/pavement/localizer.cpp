@@ -269,9 +269,10 @@ std::size_t Localizer::correlate(std::span<const float> window)
                 ++bad;
             }
         }
-        // A DC offset (ADC counts on a bias) would leak into the band through the window.
-        mean /= static_cast<double>(win_);
-        for (std::size_t t = 0; t < win_; ++t) in[t] -= mean;
+        if (cfg_.remove_dc) {
+            mean /= static_cast<double>(win_);
+            for (std::size_t t = 0; t < win_; ++t) in[t] -= mean;
+        }
         std::fill(in + win_, in + p_, 0.0);
         fwd_->run();
         const std::complex<double>* x = fwd_->out();

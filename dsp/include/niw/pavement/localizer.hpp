@@ -76,6 +76,10 @@ struct LocalizerConfig {
     // pavement it does not help (tile exact 78-85% against 85-88% without), so off.
     double whiten_hz = 0.0;
     Estimator estimator = Estimator::median_of_corner_means;
+    // Each step window's channels made zero-mean before correlating (the footprints' are):
+    // a DC offset (ADC counts on a bias) leaks into the band through the window's edges,
+    // and a bias of 2000 counts under a step of 10 would swamp it.
+    bool remove_dc = true;
     // Steps outside the area (see above): a best tile score below outside_below (0: never)
     // sends the step to the edge tile best by main + outside_weight x outside-band score.
     // Measured on the simulated pavement (library seed 1, walks 2-9: 1200 steps): inside
