@@ -375,15 +375,16 @@ int locate(int argc, char** argv)
     Options o = parse(argc, argv);
     auto lib = pavement::FootprintLibrary::load(o.footprints, o.lib);
     if (const char* why = pavement::validate(o.loc, lib->rate_hz())) throw UsageError{why};
-    if (!o.no_calibrate) {
+    const auto calibrate = [&] {
         const pavement::Calibration cal = pavement::calibrate(lib, o.loc, o.fixed);
         std::fprintf(stderr, "niw locate: %s\n", cal.summary().c_str());
         lib = cal.calibrated;
         o.loc = cal.localizer;
-        if (o.calibrate_only) return 0;
+    };
+    if (o.calibrate_only) {
+        calibrate();
+        return 0;
     }
-    if (lib->clipped() > 0) std::fprintf(stderr, "niw locate: %zu clipped samples in the footprints (kept)\n", lib->clipped());
-    pavement::Localizer loc(lib, o.loc);
 
     const pavement::Audio rec = pavement::read_audio(o.in);
     const std::string name = o.in == "-" ? "stdin" : o.in;
@@ -401,6 +402,10 @@ int locate(int argc, char** argv)
 
     std::vector<TrueStep> truth;
     if (!o.truth.empty()) truth = read_truth(o.truth, *lib);
+    // Only once the inputs are known to be usable (a bad one gives its one line alone).
+    if (!o.no_calibrate) calibrate();
+    if (lib->clipped() > 0) std::fprintf(stderr, "niw locate: %zu clipped samples in the footprints (kept)\n", lib->clipped());
+    pavement::Localizer loc(lib, o.loc);
 
     pavement::StepDetector det(rec.channels, rec.rate_hz, lib->config().detector);
     std::vector<Located> found;

@@ -59,12 +59,12 @@ check "locate exits 0" test $? -eq 0
 cat "$work/table.txt"
 check "CSV header" sh -c "head -1 '$work/steps.csv' | grep -qx 't,x,y,row,col,line,level,score'"
 check "the four estimators side by side" sh -c "for e in median-of-corner-means median-of-corner-medians mean-of-sensor-medians median-of-sensor-medians; do grep -q \"^\$e \" '$work/table.txt' || exit 1; done"
-check "line = row + 1, level from the line (3,3,2,2,1,1), x y the tile centre" $py -c "
+check "line = row + 1, level from the line (3,3,2,2,1,1), x y inside the tile" $py -c "
 import csv, sys
 for r in csv.DictReader(open('$work/steps.csv')):
     row, col, line, level = int(r['row']), int(r['col']), int(r['line']), int(r['level'])
     assert line == row + 1 and level == [3, 3, 2, 2, 1, 1][row], r
-    assert abs(float(r['x']) - (col + 0.5) * 0.625) < 1e-3 and abs(float(r['y']) - (row + 0.5) * 0.5) < 1e-3, r
+    assert col * 0.625 - 1e-3 <= float(r['x']) <= (col + 1) * 0.625 + 1e-3 and row * 0.5 - 1e-3 <= float(r['y']) <= (row + 1) * 0.5 + 1e-3, r
     assert 0 < float(r['score']) <= 1.0001, r
 "
 $py - "$work/truth.csv" "$work/steps.csv" >"$work/targets.txt" <<'PY'

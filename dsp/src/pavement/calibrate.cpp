@@ -294,7 +294,10 @@ Calibration calibrate(const std::shared_ptr<const FootprintLibrary>& lib, const 
             s.loc.whiten_hz = w;
             consider(std::move(s));
         }
-    bands();  // again, with the other choices made
+    // The band again if the lags, window or whitening moved (it was chosen without them).
+    if (best.lib.max_lag_s != lib->config().max_lag_s || best.lib.detector.window != lib->config().detector.window ||
+        best.loc.whiten_hz != base.whiten_hz)
+        bands();
 
     Calibration out;
     out.library = best.lib;

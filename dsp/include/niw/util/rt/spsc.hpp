@@ -41,9 +41,11 @@ public:
     bool empty() const noexcept { return head_.load(std::memory_order_acquire) == tail_.load(std::memory_order_acquire); }
 
 private:
+    // No cache-line alignment: objects holding a queue are made by allocators (Pd's) that
+    // align to max_align_t only.
     std::array<T, N> slots_{};
-    alignas(64) std::atomic<std::size_t> head_{0};
-    alignas(64) std::atomic<std::size_t> tail_{0};
+    std::atomic<std::size_t> head_{0};
+    std::atomic<std::size_t> tail_{0};
 };
 
 }  // namespace niw::rt
