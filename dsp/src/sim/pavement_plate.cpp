@@ -2,6 +2,7 @@
 #include "niw/sim/pavement_plate.hpp"
 
 #include <fftw3.h>
+#include <xmmintrin.h>
 
 #include <algorithm>
 #include <cmath>
@@ -141,7 +142,7 @@ PlateGrid::PlateGrid(const PlateParams& p) : p_(p)
         c_sub_[i] = static_cast<float>(k_ * k_ * p.subgrade_n_m3 / m);
         c_force_[i] = static_cast<float>(k_ * k_ / (m * h2));
     }
-    w_.assign(n, 0.0f), w1_.assign(n, 0.0f), w2_.assign(n, 0.0f), lap_.assign(n, 0.0f), v_.assign(n, 0.0f), force_.assign(n, 0.0f);
+    w_.assign(n, 0.0f), w1_.assign(n, 0.0f), w2_.assign(n, 0.0f), lap_.assign(n, 0.0f), lap1_.assign(n, 0.0f), v_.assign(n, 0.0f), force_.assign(n, 0.0f);
 }
 
 bool PlateGrid::on_plate(double x_m, double y_m) const { return inside_polygon(p_.outline, x_m, y_m); }
@@ -150,6 +151,8 @@ void PlateGrid::clear()
 {
     std::fill(w_.begin(), w_.end(), 0.0f), std::fill(w1_.begin(), w1_.end(), 0.0f), std::fill(w2_.begin(), w2_.end(), 0.0f);
     std::fill(force_.begin(), force_.end(), 0.0f);
+    std::fill(lap_.begin(), lap_.end(), 0.0f), std::fill(lap1_.begin(), lap1_.end(), 0.0f);
+    forced_ = false;
 }
 
 PlateGrid::Stencil PlateGrid::stencil(double x_m, double y_m) const
@@ -187,6 +190,7 @@ void PlateGrid::push(double x_m, double y_m, double force_n)
 {
     const Stencil s = stencil(x_m, y_m);
     for (int j = 0; j < 4; ++j) force_[s.i[j]] += static_cast<float>(force_n) * s.w[j];
+    forced_ = true;
 }
 
 double PlateGrid::displacement(double x_m, double y_m) const { return read(stencil(x_m, y_m)); }
@@ -211,22 +215,48 @@ void PlateGrid::laplacian(const std::vector<float>& in, std::vector<float>& out)
 
 void PlateGrid::step()
 {
-    const std::size_t n = w_.size();
-    // v = D lap(w): D is 0 off the plate, so lap(v) sees the simply supported edge.
-    laplacian(w_, lap_);
-    for (std::size_t i = 0; i < n; ++i) v_[i] = stiff_[i] * lap_[i];
-    laplacian(v_, lap_);  // lap_ now lap(D lap w)
-    // The damping's lap(w^n - w^{n-1}), into v_ (free again).
-    for (std::size_t i = 0; i < n; ++i) w2_[i] = w_[i] - w1_[i];
-    laplacian(w2_, v_);
-    for (std::size_t i = 0; i < n; ++i) {
-        const float next = a0_ * (2.0f * w_[i] - a1_ * w1_[i] + c_damp_[i] * v_[i] - c_stiff_[i] * lap_[i] - c_sub_[i] * w_[i] +
-                                  c_force_[i] * force_[i]);
-        w2_[i] = mask_[i] * next;
+    // A wavefront's leading edge is a tail of ever smaller numbers: without flushing them
+    // to zero the denormals cost ten times the arithmetic.
+    const unsigned csr = _mm_getcsr();
+    _mm_setcsr(csr | 0x8040);  // flush to zero, denormals are zero
+    const int nx = nx_;
+    // Pass 1: lap(w), kept for the next step's damping term (lap is linear: lap(w^n -
+    // w^{n-1}) = lap w^n - lap w^{n-1}), and v = D lap(w) (D is 0 off the plate, so lap(v)
+    // sees the simply supported edge). The stencils lack their 1 / h^2 (in the coefficients);
+    // the two-node empty border keeps every index in range.
+    for (int iy = 1; iy < ny_ - 1; ++iy) {
+        const std::size_t r = static_cast<std::size_t>(iy) * nx;
+        const float* a = &w_[r];
+        const float* d = &stiff_[r];
+        float* l = &lap_[r];
+        float* v = &v_[r];
+        for (int ix = 1; ix < nx - 1; ++ix) {
+            const float lw = a[ix - 1] + a[ix + 1] + a[ix - nx] + a[ix + nx] - 4.0f * a[ix];
+            l[ix] = lw;
+            v[ix] = d[ix] * lw;
+        }
     }
+    // Pass 2: the update, into the oldest buffer.
+    for (int iy = 2; iy < ny_ - 2; ++iy) {
+        const std::size_t r = static_cast<std::size_t>(iy) * nx;
+        const float *v = &v_[r], *w = &w_[r], *w1 = &w1_[r], *l = &lap_[r], *l1 = &lap1_[r];
+        const float *cd = &c_damp_[r], *cs = &c_stiff_[r], *cb = &c_sub_[r], *m = &mask_[r];
+        float* out = &w2_[r];
+        for (int ix = 2; ix < nx - 2; ++ix) {
+            const float lv = v[ix - 1] + v[ix + 1] + v[ix - nx] + v[ix + nx] - 4.0f * v[ix];
+            const float next = a0_ * (2.0f * w[ix] - a1_ * w1[ix] + cd[ix] * (l[ix] - l1[ix]) - cs[ix] * lv - cb[ix] * w[ix]);
+            out[ix] = m[ix] * next;
+        }
+    }
+    if (forced_) {
+        for (std::size_t i = 0; i < force_.size(); ++i) w2_[i] += mask_[i] * a0_ * c_force_[i] * force_[i];
+        std::fill(force_.begin(), force_.end(), 0.0f);
+        forced_ = false;
+    }
+    std::swap(lap_, lap1_);
     std::swap(w2_, w1_);  // w1_: the new state ...
     std::swap(w1_, w_);   // ... now w_; w1_ the previous, w2_ the one before
-    std::fill(force_.begin(), force_.end(), 0.0f);
+    _mm_setcsr(csr);
 }
 
 double PlateGrid::energy() const

@@ -109,8 +109,10 @@ private:
     std::size_t inside_ = 0;
     std::vector<float> mask_, stiff_, mass_;  // D (0 outside), m per node
     std::vector<float> c_damp_, c_stiff_, c_sub_, c_force_;  // per-node update coefficients
-    std::vector<float> w_, w1_, w2_, lap_, v_, force_;         // w_ newest, w1_ one step older, w2_ two
-    float a0_ = 0.0f, a1_ = 0.0f;                               // 1 / (1 + sigma0 k), (1 - sigma0 k)
+    std::vector<float> w_, w1_, w2_, force_;  // w_ newest, w1_ one step older, w2_ two
+    std::vector<float> lap_, lap1_, v_;       // lap(w_), lap(w1_), D lap(w_)
+    float a0_ = 0.0f, a1_ = 0.0f;             // 1 / (1 + sigma0 k), (1 - sigma0 k)
+    bool forced_ = false;
 };
 
 class PlateSlab {
