@@ -200,15 +200,19 @@ std::vector<float> render(const PavementSlab& slab, std::span<const Strike> stri
     const std::size_t frames = static_cast<std::size_t>(std::llround(seconds * slab.rate_hz()));
     std::vector<float> out(frames * s_n, 0.0f);
     for (const Strike& s : strikes) slab.add_strike(s, out, 1.0 / kStandardGravity);
-    if (noise.rms_m_s2 > 0.0) {
-        const double sd = noise.rms_m_s2 / kStandardGravity;
-        for (std::size_t i = 0; i < out.size(); i += 2) {
-            const auto [g0, g1] = random::normal_pair(seed, kNoise + stream, i / 2);
-            out[i] += static_cast<float>(sd * g0);
-            if (i + 1 < out.size()) out[i + 1] += static_cast<float>(sd * g1);
-        }
-    }
+    add_sensor_noise(out, noise, seed, stream);
     return out;
+}
+
+void add_sensor_noise(std::span<float> out, const NoiseParams& noise, std::uint64_t seed, std::uint64_t stream)
+{
+    if (!(noise.rms_m_s2 > 0.0)) return;
+    const double sd = noise.rms_m_s2 / kStandardGravity;
+    for (std::size_t i = 0; i < out.size(); i += 2) {
+        const auto [g0, g1] = random::normal_pair(seed, kNoise + stream, i / 2);
+        out[i] += static_cast<float>(sd * g0);
+        if (i + 1 < out.size()) out[i + 1] += static_cast<float>(sd * g1);
+    }
 }
 
 }  // namespace niw::sim

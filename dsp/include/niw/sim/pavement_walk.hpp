@@ -94,6 +94,10 @@ struct NoiseParams {
 std::vector<float> render(const PavementSlab& slab, std::span<const Strike> strikes, double seconds,
                           const NoiseParams& noise, std::uint64_t seed, std::uint64_t stream);
 
+// Adds the white sensor noise of `render` (in g) to a recording: stream 0 is the walk's,
+// 1, 2, ... the library's taps.
+void add_sensor_noise(std::span<float> out, const NoiseParams& noise, std::uint64_t seed, std::uint64_t stream);
+
 // Strikes for the steps (each step's pulse from its shoe, varied).
 std::vector<Strike> step_strikes(std::span<const StepTruth> steps, const WalkParams& w, std::uint64_t seed);
 
