@@ -5,9 +5,9 @@
 # worst first (by tile exact inside, then line exact).
 #
 # usage: bench/pavement_family.sh [--role dev|heldout] [--slab NAME]... [--fresh]
-# Environment: SIM_ARGS (more `niw sim pavement` options for the library, e.g. "--tap-at 0"
-# for taps trimmed to sample 0; the library goes to lib-VARIANT with VARIANT from
-# SIM_TAG), LOCATE_ARGS (more `niw locate` options), NIW (default build/bin/niw).
+# Environment: SIM_ARGS (more `niw sim pavement` options, e.g. "--tap-at 0" for taps
+# trimmed to sample 0, "--units counts --dc 0.01"; the files go to a folder named by
+# SIM_TAG: build/pavement-family/NAME/VARIANT/), LOCATE_ARGS (more `niw locate` options), NIW (default build/bin/niw).
 # The library and walk are kept and made again only when the simulator's options change
 # or with --fresh. A slab takes 5-30 s of one core to simulate, a second to locate.
 set -uo pipefail
@@ -36,25 +36,25 @@ tag=${SIM_TAG:-}
     keep=; for n in "${only[@]}"; do [ "$n" = "$name" ] && keep=1; done
     [ -n "$keep" ] || continue
   fi
-  d=$out/$name; mkdir -p "$d"
-  lib=$d/lib${tag:+-$tag}
+  d=$out/$name${tag:+/$tag}; mkdir -p "$d"
+  lib=$d/lib
+  # Library (seed 1 draws) and walk (seed 1's walk draws: other streams) in one run: the
+  # plate simulates its grid once per sensor for both.
   sim="--slab $name --seed 1 ${SIM_ARGS:-}"
-  walk="--slab $name --seed 2"
-  if [ -n "$fresh" ] || [ "$(cat "$lib.cmd" 2>/dev/null)" != "$sim" ] || [ ! -f "$lib/footprints.csv" ]; then
+  if [ -n "$fresh" ] || [ "$(cat "$d/sim.cmd" 2>/dev/null)" != "$sim" ] || [ ! -f "$lib/footprints.csv" ] || [ ! -f "$d/walk.wav" ]; then
     rm -rf "$lib"
-    nice "$niw" sim pavement $sim --library "$lib" 2>"$d/sim.txt" || { echo "$name: sim failed: $(cat "$d/sim.txt")" >&2; continue; }
-    echo "$sim" >"$lib.cmd"
-  fi
-  if [ -n "$fresh" ] || [ "$(cat "$d/walk.cmd" 2>/dev/null)" != "$walk" ] || [ ! -f "$d/walk.wav" ]; then
-    nice "$niw" sim pavement $walk -o "$d/walk.wav" --truth "$d/truth.csv" --stretches "$d/stretches.csv" 2>>"$d/sim.txt" ||
-      { echo "$name: walk failed: $(cat "$d/sim.txt")" >&2; continue; }
-    echo "$walk" >"$d/walk.cmd"
+    TIMEFORMAT=%U  # CPU seconds (user) of the simulation, for the table
+    if ! { time nice "$niw" sim pavement $sim --library "$lib" -o "$d/walk.wav" --truth "$d/truth.csv" \
+             --stretches "$d/stretches.csv" 2>"$d/sim.txt"; } 2>"$d/sim.cpu"; then
+      echo "$name: niw sim pavement failed: $(cat "$d/sim.txt")" >&2; continue
+    fi
+    echo "$sim" >"$d/sim.cmd"
   fi
   if ! nice "$niw" locate --footprints "$lib" ${LOCATE_ARGS:-} "$d/walk.wav" -o "$d/steps.csv" 2>"$d/locate.txt"; then
     echo "slab=$name role=$r error=$(head -1 "$d/locate.txt" | tr ' ' '_')" >>"$rows"
     continue
   fi
-  $py bench/pavement_score.py "$name" "$r" "$d/truth.csv" "$d/steps.csv" "$d/stretches.csv" >>"$rows"
+  echo "$($py bench/pavement_score.py "$name" "$r" "$d/truth.csv" "$d/steps.csv" "$d/stretches.csv") sim_cpu=$(cat "$d/sim.cpu" 2>/dev/null || echo ?)" >>"$rows"
 done
 $py - "$rows" <<'PY'
 import sys
@@ -71,9 +71,9 @@ for r in sorted(rows, key=key):
         continue
     print(f"{r['slab']:<20} {r['role']:<8} {r['inside']:>3} {r['line']:>5}% {r['within']:>5}% {r['tile']:>5}% "
           f"{r['err50']:>6} {r['err90']:>6} {r['out_n']:>3} {r['out_line']:>5}% {r['beside_n']:>3} {r['beside_line']:>5}% "
-          f"{r['recall']:>5}% {r['false']:>5} {r['false_quiet']:>5}")
+          f"{r['recall']:>5}% {r['false']:>5} {r['false_quiet']:>5} {r['sim_cpu']:>6}")
 print("in: steps inside; line/+-1/tile: line exact, within one line, tile exact (inside); err50/err90: "
       "distance of (x, y) from the step, cm; out/edge: steps beyond or behind the boundary (<= 1 m) and "
       "the share on the nearest edge line; bes/beside: the same beside the area; false: false steps, "
-      "quiet: of them in silence or noise stretches")
+      "quiet: of them in silence or noise stretches; sim s: CPU seconds to simulate library and walk")
 PY
