@@ -260,9 +260,7 @@ Tour tour_walk(const SimulatedSlab& slab, const WalkParams& w, const TourParams&
         s.t_s = t;
         s.inside = a.inside(s.x_m, s.y_m);
         a.nearest_tile(s.x_m, s.y_m, s.row, s.col);
-        s.shoe = w.shoes == WalkParams::Shoes::hard   ? Shoe::hard
-                 : w.shoes == WalkParams::Shoes::soft ? Shoe::soft
-                                                      : (lane % 2 ? Shoe::soft : Shoe::hard);
+        s.shoe = lane_shoe(w, lane);
         tour.steps.push_back(s);
         t += period * std::max(0.5, 1.0 + 0.02 * v * random::gaussian(seed, kTourTiming, k));
     };

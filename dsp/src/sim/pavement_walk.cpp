@@ -61,6 +61,11 @@ std::vector<Point2> seed_sensors(const PavementArea& a, int count, double radius
 
 std::string_view shoe_name(Shoe s) { return s == Shoe::hard ? "hard" : "soft"; }
 
+Shoe lane_shoe(const WalkParams& w, int lane)
+{
+    return w.shoes == WalkParams::Shoes::hard ? Shoe::hard : w.shoes == WalkParams::Shoes::soft ? Shoe::soft : (lane % 2 ? Shoe::soft : Shoe::hard);
+}
+
 StrikePulse nominal_pulse(Shoe s)
 {
     StrikePulse p;
@@ -115,9 +120,7 @@ std::vector<StepTruth> walk_steps(const PavementArea& a, const SlabParams& slab,
         s.t_s = t;
         s.inside = a.inside(s.x_m, s.y_m);
         a.nearest_tile(s.x_m, s.y_m, s.row, s.col);
-        s.shoe = w.shoes == WalkParams::Shoes::hard   ? Shoe::hard
-                 : w.shoes == WalkParams::Shoes::soft ? Shoe::soft
-                                                      : (lane % 2 ? Shoe::soft : Shoe::hard);
+        s.shoe = lane_shoe(w, lane);
         out.push_back(s);
         t += period * std::max(0.5, 1.0 + 0.02 * v * random::gaussian(seed, kTiming, k));
         ++k;

@@ -71,6 +71,9 @@ struct WalkParams {
     enum class Shoes { hard, soft, alternate } shoes = Shoes::alternate;
 };
 
+// The shoe of a lane's steps: WalkParams::shoes, alternating per lane by default.
+Shoe lane_shoe(const WalkParams& w, int lane);
+
 struct StepTruth {
     double t_s = 0.0;
     double x_m = 0.0, y_m = 0.0;
