@@ -7,10 +7,12 @@
 // SciPy) and prints the ratio.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "niw/pavement/calibrate.hpp"
 #include "niw/pavement/detector.hpp"
 #include "niw/pavement/library.hpp"
 #include "niw/pavement/localizer.hpp"
@@ -73,6 +75,38 @@ void BM_LocaliseStep(benchmark::State& state)
     state.counters["window"] = s.lib->window();
 }
 BENCHMARK(BM_LocaliseStep)->Unit(benchmark::kMicrosecond);
+
+// The self-calibration of the same 35-corner library (every candidate setting, each corner
+// left out; target: at most 10 s on one core), and one step located with what it chose.
+void BM_Calibrate35Corners(benchmark::State& state)
+{
+    const Scene& s = scene();
+    int tried = 0;
+    for (auto _ : state) {
+        const niw::pavement::Calibration c = niw::pavement::calibrate(s.lib, {});
+        tried = c.settings_tried;
+        benchmark::DoNotOptimize(c.corners.objective);
+    }
+    state.counters["settings"] = tried;
+}
+BENCHMARK(BM_Calibrate35Corners)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+void BM_LocaliseStepCalibrated(benchmark::State& state)
+{
+    const Scene& s = scene();
+    const niw::pavement::Calibration c = niw::pavement::calibrate(s.lib, {});
+    niw::pavement::Localizer loc(c.calibrated, c.localizer);
+    // The step's window cut as the calibrated library's are.
+    std::vector<float> w(static_cast<std::size_t>(c.calibrated->window()) * 8, 0.0f);
+    const std::size_t n = std::min<std::size_t>(static_cast<std::size_t>(c.calibrated->window()), static_cast<std::size_t>(s.lib->window()));
+    for (std::size_t ch = 0; ch < 8; ++ch)
+        std::copy(s.window.begin() + static_cast<std::ptrdiff_t>(ch * static_cast<std::size_t>(s.lib->window())),
+                  s.window.begin() + static_cast<std::ptrdiff_t>(ch * static_cast<std::size_t>(s.lib->window()) + n),
+                  w.begin() + static_cast<std::ptrdiff_t>(ch * static_cast<std::size_t>(c.calibrated->window())));
+    for (auto _ : state) benchmark::DoNotOptimize(loc.localise(w));
+    state.counters["window"] = c.calibrated->window();
+}
+BENCHMARK(BM_LocaliseStepCalibrated)->Unit(benchmark::kMicrosecond);
 
 // The detector on 64-sample blocks of 8 channels (a Pd block), walking noise.
 void BM_DetectBlock(benchmark::State& state)

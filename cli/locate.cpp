@@ -1,5 +1,5 @@
 // niw locate: footsteps in a pavement recording located by time reversal against a
-// footprint library (issue 6; seed section 6; CONTRACTS.md sections 3 and 4): CSV
+// footprint library (seed section 6; the formats in docs/pavement.md): CSV
 // t,x,y,row,col,line,level,score, one row per step. The method is in
 // dsp/include/niw/pavement/ (detector, library, localizer); this file is options, the
 // recording, the CSV and, with --truth, the accuracy of the seed's four estimators.

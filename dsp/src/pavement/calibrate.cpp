@@ -56,7 +56,28 @@ struct Scorer {
         bool tile = false, line = false, near = false;
         double margin = 0.0, best = 0.0;
         double error_m = 0.0, scale_m = 1.0;  // the interpolated position's error; the tile's diagonal
+        double sharpness = 0.0;  // (near ring - far ring) / spread of their scores
     };
+
+    // How sharply the remaining corners' scores fall with distance from the left-out one:
+    // the mean of those within 1.5 tile diagonals less the mean of those 1.5-3 diagonals
+    // away, over the spread of both (a discriminability, d'). A band whose correlation
+    // falls slowly scores every nearby corner alike; one that falls too fast leaves the
+    // near ring at the noise floor.
+    double sharpness(const std::vector<double>& med, int q, double diag) const
+    {
+        double na = 0, nb = 0, sa = 0, sb = 0, ss = 0;
+        for (int k = 0; k < lib.corners(); ++k) {
+            if (k == q || std::isnan(med[static_cast<std::size_t>(k)])) continue;
+            const double d = std::hypot(lib.corner_x(k) - lib.corner_x(q), lib.corner_y(k) - lib.corner_y(q)) / diag;
+            const double v = med[static_cast<std::size_t>(k)];
+            if (d <= 1.5) na += 1, sa += v, ss += v * v;
+            else if (d <= 3.0) nb += 1, sb += v, ss += v * v;
+        }
+        if (na < 1 || nb < 1) return 0.0;
+        const double n = na + nb, mean = (sa + sb) / n, var = std::max(ss / n - mean * mean, 0.0);
+        return (sa / na - sb / nb) / (std::sqrt(var) + 1e-3);
+    }
 
     One grid(const Correlations& c, Estimator e, std::size_t i, bool whole_corner, std::vector<double>& s, std::vector<double>& g) const
     {
@@ -135,6 +156,17 @@ struct Scorer {
             r.error_m = std::hypot(px - lib.corner_x(q), py - lib.corner_y(q));
             r.scale_m = std::hypot(x1 - x0, y1 - y0);
         }
+        {
+            std::vector<double> med(static_cast<std::size_t>(nc), std::nan(""));
+            std::vector<double> col(ch);
+            for (int k = 0; k < nc; ++k) {
+                if (std::isnan(s[static_cast<std::size_t>(k) * ch])) continue;
+                for (std::size_t m = 0; m < ch; ++m) col[m] = s[static_cast<std::size_t>(k) * ch + m];
+                std::sort(col.begin(), col.end());
+                med[static_cast<std::size_t>(k)] = ch % 2 ? col[ch / 2] : 0.5 * (col[ch / 2 - 1] + col[ch / 2]);
+            }
+            r.sharpness = sharpness(med, q, r.scale_m);
+        }
         r.tile = best_has;
         r.line = best_row == qr - 1 || best_row == qr;
         r.near = best_row >= qr - 2 && best_row <= qr + 1;
@@ -193,7 +225,8 @@ struct Scorer {
             const One o = lib.scattered() ? points(c, i, whole, s) : grid(c, e, i, whole, s, g);
             ++f.queries;
             f.tile += o.tile, f.line += o.line, f.within_one += o.near;
-            f.objective += o.tile + o.line + 0.5 * o.near + cfg.margin_weight * o.margin - cfg.position_weight * o.error_m / o.scale_m;
+            f.objective += o.tile + o.line + 0.5 * o.near + cfg.margin_weight * o.margin - cfg.position_weight * o.error_m / o.scale_m +
+                           cfg.sharpness_weight * o.sharpness;
             errors.push_back(o.error_m);
             bests.push_back(o.best);
         }
@@ -253,13 +286,14 @@ Calibration calibrate(const std::shared_ptr<const FootprintLibrary>& lib, const 
     evaluate(best);
     const auto consider = [&](Setting s) {
         evaluate(s);
-        if (s.objective > best.objective + 1e-9) best = std::move(s);
+        if (s.objective > best.objective + c.min_gain) best = std::move(s);
     };
     const auto bands = [&] {
         if (fixed.band) return;
         for (double lo : c.band_lo_hz)
             for (double hi : c.band_hi_hz) {
                 if (hi < c.min_band_ratio * lo || hi >= 0.45 * rate) continue;
+                if (lo * best.lib.detector.window / rate < c.min_cycles) continue;
                 if (lo == best.loc.band_lo_hz && hi == best.loc.band_hi_hz) continue;
                 Setting s = best;
                 s.loc.band_lo_hz = lo, s.loc.band_hi_hz = hi;

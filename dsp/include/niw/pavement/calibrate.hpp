@@ -27,9 +27,12 @@ struct CalibrationConfig {
     std::vector<double> band_lo_hz = {10.0, 20.0, 40.0, 80.0, 160.0};
     std::vector<double> band_hi_hz = {100.0, 200.0, 400.0, 800.0, 1600.0};
     double min_band_ratio = 2.5;
+    // ... and a low edge with at least this many periods in the window (0: no limit; 4
+    // was tried on the development slabs and lost the wooden deck, which needs 10 Hz).
+    double min_cycles = 0.0;
     std::vector<double> max_lag_s = {0.0025, 0.005, 0.01, 0.02};
     // Windows as multiples of the given library's window (powers of two stay powers of two).
-    std::vector<double> window_scale = {0.5, 1.0, 2.0};
+    std::vector<double> window_scale = {0.5, 1.0};
     double max_window_s = 0.6;  // longer windows would carry the next step (~0.57 s at 105/min)
     std::vector<double> whiten_hz = {0.0, 20.0, 60.0};
     // The outside threshold: this fraction of the median best-tile score of the left-out
@@ -42,6 +45,12 @@ struct CalibrationConfig {
     // ... minus position_weight x the error of its interpolated position over the tile's
     // diagonal (what separates settings once every left-out corner finds its tile).
     double position_weight = 1.0;
+    // ... plus sharpness_weight x how sharply the remaining corners' scores fall with the
+    // distance from the left-out one (a d': near ring less far ring over their spread).
+    double sharpness_weight = 0.25;
+    // A setting replaces the one in hand only if it gains more than this (of the objective
+    // per left-out tap). Tried at 0.1 on the development slabs: no better on the whole.
+    double min_gain = 1e-9;
 };
 
 // Which settings the user fixed (they are kept as given).
