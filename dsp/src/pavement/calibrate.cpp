@@ -22,7 +22,9 @@ struct Correlations {
     double at(std::size_t i, std::size_t j, std::size_t s) const { return p[(i * n + j) * ch + s]; }
 };
 
-Correlations correlate_all(const std::shared_ptr<const FootprintLibrary>& lib, const LocalizerConfig& cfg)
+// soft_hz > 0: each query window first low-passed (one pole at soft_hz), as a softer
+// shoe's longer impact would have it.
+Correlations correlate_all(const std::shared_ptr<const FootprintLibrary>& lib, const LocalizerConfig& cfg, double soft_hz = 0.0)
 {
     Localizer loc(lib, cfg);
     Correlations c;
@@ -30,9 +32,19 @@ Correlations correlate_all(const std::shared_ptr<const FootprintLibrary>& lib, c
     c.ch = static_cast<std::size_t>(lib->channels());
     c.p.resize(c.n * c.n * c.ch);
     const std::size_t win = static_cast<std::size_t>(lib->window());
+    std::vector<float> soft(soft_hz > 0.0 ? c.ch * win : 0);
+    const double a = 1.0 - std::exp(-2.0 * 3.141592653589793 * soft_hz / lib->rate_hz());
     for (std::size_t i = 0; i < c.n; ++i) {
         // The planar window: the library keeps a footprint's channels one after another.
-        loc.correlate(std::span<const float>(lib->window_samples(static_cast<int>(i), 0).data(), c.ch * win));
+        std::span<const float> w(lib->window_samples(static_cast<int>(i), 0).data(), c.ch * win);
+        if (soft_hz > 0.0) {
+            for (std::size_t s = 0; s < c.ch; ++s) {
+                double y = 0.0;
+                for (std::size_t k = 0; k < win; ++k) soft[s * win + k] = static_cast<float>(y += a * (w[s * win + k] - y));
+            }
+            w = soft;
+        }
+        loc.correlate(w);
         for (std::size_t j = 0; j < c.n; ++j)
             for (std::size_t s = 0; s < c.ch; ++s) c.p[(i * c.n + j) * c.ch + s] = loc.footprint_peak(static_cast<int>(j), static_cast<int>(s));
     }
@@ -265,11 +277,17 @@ Calibration calibrate(const std::shared_ptr<const FootprintLibrary>& lib, const 
         lc.outside_below = 0.0;  // the correlations only
         lc.max_lag_s = -1.0;
         const Correlations corr = correlate_all(s.cut, lc);
+        Correlations softer;
+        if (c.soft_query_hz > 0.0) softer = correlate_all(s.cut, lc, c.soft_query_hz);
         s.objective = -1e300;
         for (Estimator e : kEstimators) {
             if (fixed.estimator && e != base.estimator) continue;
             const CalibrationFigures lo = scorer.figures(corr, e, true), lt = scorer.figures(corr, e, false);
-            const double obj = lo.objective + (lt.queries ? lt.objective : 0.0);
+            double obj = lo.objective + (lt.queries ? lt.objective : 0.0);
+            if (c.soft_query_hz > 0.0) {
+                const CalibrationFigures so = scorer.figures(softer, e, true), st = scorer.figures(softer, e, false);
+                obj = 0.5 * (obj + so.objective + (st.queries ? st.objective : 0.0));
+            }
             if (obj > s.objective + 1e-12) {
                 s.objective = obj;
                 s.corners = lo, s.takes = lt;

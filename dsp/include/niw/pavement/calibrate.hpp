@@ -48,6 +48,11 @@ struct CalibrationConfig {
     // ... plus sharpness_weight x how sharply the remaining corners' scores fall with the
     // distance from the left-out one (a d': near ring less far ring over their spread).
     double sharpness_weight = 0.25;
+    // The library's taps are all one kind of impact; steps come in other shoes. Each
+    // left-out tap is also located low-passed at this frequency (one pole: a softer,
+    // longer impact) and the objective is the mean of both (0: off). Tried at 60 Hz on the
+    // development slabs: no better on the whole, at twice the time; off.
+    double soft_query_hz = 0.0;
     // A setting replaces the one in hand only if it gains more than this (of the objective
     // per left-out tap). Tried at 0.1 on the development slabs: no better on the whole.
     double min_gain = 1e-9;
