@@ -102,7 +102,7 @@ ALLOC_PD := $(BUILD)/tests/pd/alloccount.so
 # The unit tests run once, under ASan + UBSan (the core at -O1; the -O2 core that users get
 # is what every Pd and end-to-end test runs). `make unit-fast` builds them against the -O2
 # core as well (build/tests/unit_tests), for a quicker run while working.
-unit-tests: $(BUILD)/tests/unit_tests_asan $(ALLOC_SO) $(ALLOC_PD)
+unit-tests: $(BUILD)/tests/unit_tests_asan $(BUILD)/tests/rt_tsan $(ALLOC_SO) $(ALLOC_PD)
 unit-fast: $(BUILD)/tests/unit_tests
 
 $(ALLOC_SO): tests/support/alloc_count.cpp tests/support/alloc_count.hpp
@@ -120,6 +120,13 @@ $(BUILD)/tests/unit_tests: $(UNIT_OBJ) $(CORE_LIB)
 $(BUILD)/tests/unit_tests_asan: $(ASAN_OBJ)
 	@mkdir -p $(@D)
 	$(CXX) $(ARCH) $(SAN) -o $@ $(ASAN_OBJ) -lgtest -lgtest_main $(CORE_LIBS) -ldl
+
+# The real-time hand-over's tests (header-only code, two threads) once more under
+# ThreadSanitizer: a data race there would not show under ASan.
+$(BUILD)/tests/rt_tsan: tests/unit/test_rt_handover.cpp tests/support/alloc_count.cpp dsp/include/niw/util/rt/spsc.hpp dsp/include/niw/util/rt/handover.hpp
+	@mkdir -p $(@D)
+	$(CXX) $(CXXSTD) -O1 -g1 $(ARCH) $(WARN) $(INCLUDES) -DNIW_SANITIZED=1 -fsanitize=thread -o $@ \
+	  tests/unit/test_rt_handover.cpp tests/support/alloc_count.cpp -lgtest -lgtest_main -lpthread -ldl
 
 $(BUILD)/bench/%: bench/%.cpp $(CORE_LIB)
 	@mkdir -p $(@D)

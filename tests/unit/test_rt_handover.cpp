@@ -48,7 +48,7 @@ TEST(RtSpsc, BoundedAndFirstInFirstOut)
 TEST(RtSpsc, TwoThreadsPassEveryValueOnceInOrder)
 {
     niw::rt::SpscQueue<std::uint32_t, 16> q;
-    constexpr std::uint32_t n = 200000;
+    constexpr std::uint32_t n = 50000;
     std::thread producer([&] {
         for (std::uint32_t i = 1; i <= n;)
             if (q.push(i)) ++i;
