@@ -288,6 +288,8 @@ Calibration calibrate(const std::shared_ptr<const FootprintLibrary>& lib, const 
                 const CalibrationFigures so = scorer.figures(softer, e, true), st = scorer.figures(softer, e, false);
                 obj = 0.5 * (obj + so.objective + (st.queries ? st.objective : 0.0));
             }
+            // Another estimator than the given one must gain estimator_gain to be taken.
+            if (e != base.estimator) obj -= c.estimator_gain;
             if (obj > s.objective + 1e-12) {
                 s.objective = obj;
                 s.corners = lo, s.takes = lt;

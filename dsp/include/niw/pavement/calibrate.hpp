@@ -48,6 +48,11 @@ struct CalibrationConfig {
     // ... plus sharpness_weight x how sharply the remaining corners' scores fall with the
     // distance from the left-out one (a d': near ring less far ring over their spread).
     double sharpness_weight = 0.25;
+    // An estimator other than the given one (by default the seed's Figure 6.5) is taken
+    // only if it gains this much: the four differ by a tap or two on a library, and the
+    // outside rule was measured with the default (on the seed's slab another choice cost
+    // 8 points of outside steps on their nearest edge line).
+    double estimator_gain = 0.05;
     // The library's taps are all one kind of impact; steps come in other shoes. Each
     // left-out tap is also located low-passed at this frequency (one pole: a softer,
     // longer impact) and the objective is the mean of both (0: off). Tried at 60 Hz on the
