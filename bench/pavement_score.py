@@ -1,14 +1,16 @@
 #!/usr/bin/python3
 """Scores `niw locate` against a simulated walk's truth (docs/pavement-slabs.md).
 
-usage: pavement_score.py NAME ROLE TRUTH.csv STEPS.csv [STRETCHES.csv]
+usage: pavement_score.py NAME ROLE TRUTH.csv STEPS.csv [STRETCHES.csv [FOOTPRINTS.csv]]
 
 Prints one line `key=value ...` for bench/pavement_family.sh. A detection matches a true
 step starting within -0.02..+0.10 s of it (the rule of `niw locate --truth`). Inside the
 area: line exact, within one line, tile exact, and the median and 90th-percentile distance
 of the estimate (x, y) from the step; outside: the share on the nearest edge line, for
 steps beyond or behind the boundary up to 1 m out and, apart, beside the area; recall;
-false steps, and of them those inside a stretch of silence or noise.
+false steps, and of them those inside a stretch of silence or noise. With a scattered
+library (footprints.csv file,x,y): the share of steps inside the area reported at the
+library point nearest to them (within 1 cm), `nearest`.
 """
 import csv
 import sys
@@ -30,6 +32,8 @@ def main():
     truth = list(csv.DictReader(open(truth_path)))
     found = list(csv.DictReader(open(steps_path)))
     stretches = list(csv.DictReader(open(sys.argv[5]))) if len(sys.argv) > 5 else []
+    library = list(csv.DictReader(open(sys.argv[6]))) if len(sys.argv) > 6 else []
+    scattered = bool(library) and 'row' not in library[0]
     used, pairs = set(), []
     for t in truth:
         for j, d in enumerate(found):
@@ -55,6 +59,13 @@ def main():
         out_n=len(front_back), out_line=pct(same_line(front_back), len(front_back)),
         beside_n=len(beside), beside_line=pct(same_line(beside), len(beside)),
         recall=pct(len(pairs), len(truth)), false=len(false), false_quiet=len(in_stretch))
+    if scattered:
+        pts = [(float(r['x']), float(r['y'])) for r in library]
+        def at_nearest(t, d):
+            x, y = float(t['x']), float(t['y'])
+            nx, ny = min(pts, key=lambda p: (p[0] - x) ** 2 + (p[1] - y) ** 2)
+            return abs(float(d['x']) - nx) <= 0.01 and abs(float(d['y']) - ny) <= 0.01
+        v['nearest'] = pct(sum(at_nearest(t, d) for t, d in inside), len(inside))
     print(' '.join(f'{k}={x:.1f}' if isinstance(x, float) else f'{k}={x}' for k, x in v.items()))
 
 
