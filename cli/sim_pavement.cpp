@@ -246,6 +246,7 @@ Options parse(int argc, char** argv)
     }
     finish_family(o);
     if (o.list) return o;
+    if (o.taps.lead_in_s >= o.taps.seconds) throw UsageError{"--tap-at: the tap must start before the file ends (--tap-seconds)"};
     if (o.library.empty() && o.out.empty()) throw UsageError{"nothing to write: give --library DIR and/or -o WALK.wav"};
     if (!o.truth.empty() && o.out.empty()) throw UsageError{"--truth: needs -o WALK.wav"};
     if (o.walk.steps == 0 && o.seconds < 0 && !o.out.empty()) throw UsageError{"--steps 0: give --seconds for the recording's length"};

@@ -75,6 +75,7 @@ check "plate: another field and joint, other bytes" sh -c "! cmp -s '$work/pwalk
 v="--slab c12-modal-seed --seed 3"
 "$niw" sim pavement $v --library "$work/g" 2>/dev/null
 "$niw" sim pavement $v --library "$work/trim" --tap-at 0 --tap-seconds 0.4 2>/dev/null
+"$niw" sim pavement $v --library "$work/long" --tap-at 5 --tap-seconds 8 2>/dev/null
 "$niw" sim pavement $v --library "$work/volts" --units volts 2>/dev/null
 "$niw" sim pavement $v --library "$work/counts" --units counts 2>/dev/null
 "$niw" sim pavement $v --library "$work/dc" --dc 0.02 2>/dev/null
@@ -97,6 +98,11 @@ _, trim = lib('trim')
 for (rate, x), (_, y) in zip(trim, g):
     assert x.shape == (3200, 8)
     assert abs(x[:40]).max() > 10 * abs(y[:1500]).std()
+# late in a long file: 8 s, nothing but noise before 5 s, the tap after
+_, late = lib('long')
+for rate, x in late:
+    assert x.shape == (64000, 8)
+    assert abs(x[:39900]).max() < 6 * x[:39900].std() and abs(x[40000:41000]).max() > 20 * x[:39900].std()
 # volts: 0.1 of g; counts: whole numbers, 83886 per g
 _, volts = lib('volts'); _, counts = lib('counts')
 for (_, x), (_, y), (_, c) in zip(g, volts, counts):
@@ -156,6 +162,8 @@ fails_one_line "unknown bad library" "--bad" --bad noisy --library "$work/b"
 fails_one_line "the tour without a slab" "--script tour" --script tour $o
 fails_one_line "stretches without the tour" "--stretches" --slab c12-modal-seed --script mixed --stretches "$work/s.csv" $o
 fails_one_line "too many sensors" "--sensors" --model plate --sensors 40 $o
+fails_one_line "a tap after its file's end" "--tap-at" --tap-at 2 --tap-seconds 1 --library "$work/late"
+fails_one_line "an outline too small for the grid" "fewer than 16 grid nodes" --model plate --outline 0,0,1,0,0.5,0.001 $o
 
 echo "$fails failed"
 [ "$fails" -eq 0 ]
