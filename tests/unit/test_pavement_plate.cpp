@@ -2,7 +2,8 @@
 // energy is conserved without damping and falls with it; a bending wave packet reaches a
 // farther point later at the plate's group velocity; the discrete plate is reciprocal
 // (source and sensor swapped, the same signal) on an inhomogeneous slab with a joint; long
-// runs at the chosen step stay bounded; damping rises with frequency.
+// runs at the chosen step stay bounded; damping rises with frequency; on a homogeneous
+// rectangle it agrees with the modal simulator (pavement_slab.hpp) below its band.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -181,4 +182,62 @@ TEST(PavementPlate, DampingRisesWithFrequency)
     EXPECT_NEAR(lo, 2.0 + 0.05 * std::numbers::pi * 100, 6.0);
     EXPECT_NEAR(hi, 2.0 + 0.05 * std::numbers::pi * 450, 20.0);
     EXPECT_GT(hi, 2.5 * lo);
+}
+
+TEST(PavementPlate, OnARectangleItAgreesWithTheModalSlab)
+{
+    // Where the two simulators' physics coincide (a homogeneous rectangle, simply
+    // supported, the same damping law sigma0 + eta omega / 2) their recordings must agree
+    // below the plate's band (here under 250 Hz, 11-18 grid points per wavelength): finite
+    // differences against modal synthesis, two methods, one plate.
+    PlateParams p;
+    p.outline = {{0, 0}, {3.1, 0}, {3.1, 2.7}, {0, 2.7}};
+    p.thickness_m = 0.12, p.inhomogeneity = 0.0, p.max_hz = 1000, p.ring_s = 0.3;
+    const double rate = 8000;
+    const std::vector<Point2> sensors = {{0.7, 0.6}, {2.3, 1.9}};
+    const PlateSlab plate(p, sensors, rate);
+    // The modal rectangle between the first nodes outside the mask, along a row and a column.
+    const PlateGrid& g = plate.grid();
+    int x_lo = g.nx(), x_hi = -1, y_lo = g.ny(), y_hi = -1;
+    for (int iy = 0; iy < g.ny(); ++iy)
+        for (int ix = 0; ix < g.nx(); ++ix)
+            if (g.node_inside(ix, iy)) x_lo = std::min(x_lo, ix), x_hi = std::max(x_hi, ix), y_lo = std::min(y_lo, iy), y_hi = std::max(y_hi, iy);
+    SlabParams m;
+    m.origin_x_m = g.origin_x_m() + (x_lo - 1) * g.spacing_m(), m.length_x_m = (x_hi - x_lo + 2) * g.spacing_m();
+    m.origin_y_m = g.origin_y_m() + (y_lo - 1) * g.spacing_m(), m.length_y_m = (y_hi - y_lo + 2) * g.spacing_m();
+    m.thickness_m = p.thickness_m, m.youngs_pa = p.youngs_pa, m.poisson = p.poisson, m.density_kg_m3 = p.density_kg_m3;
+    m.loss_factor = p.loss_factor, m.support_decay_per_s = p.support_decay_per_s;
+    const PavementSlab modal(m, sensors, rate, 1000);
+
+    Strike s;
+    s.t_s = 0.02, s.x_m = 1.6, s.y_m = 1.1;
+    s.pulse = nominal_pulse(Shoe::soft);
+    const std::size_t frames = 1024;  // 0.128 s
+    std::vector<float> a(frames * 2), b(frames * 2);
+    plate.add_strike(s, a);
+    modal.add_strike(s, b);
+    // Both low-passed at 250 Hz (a 2nd-order Butterworth run forwards and backwards).
+    auto lowpass = [&](std::vector<float>& x, int ch) {
+        const double w = std::tan(std::numbers::pi * 250 / rate), n = 1 / (1 + std::sqrt(2.0) * w + w * w);
+        const double b0 = w * w * n, a1 = 2 * (w * w - 1) * n, a2 = (1 - std::sqrt(2.0) * w + w * w) * n;
+        std::vector<double> y(frames);
+        for (std::size_t f = 0; f < frames; ++f) y[f] = x[2 * f + ch];
+        for (int pass = 0; pass < 2; ++pass) {
+            double x1 = 0, x2 = 0, y1 = 0, y2 = 0;
+            for (std::size_t k = 0; k < frames; ++k) {
+                const std::size_t f = pass ? frames - 1 - k : k;
+                const double v = b0 * (y[f] + 2 * x1 + x2) - a1 * y1 - a2 * y2;
+                x2 = x1, x1 = y[f], y2 = y1, y1 = v, y[f] = v;
+            }
+        }
+        return y;
+    };
+    for (int ch = 0; ch < 2; ++ch) {
+        const std::vector<double> u = lowpass(a, ch), v = lowpass(b, ch);
+        double uv = 0, uu = 0, vv = 0;
+        for (std::size_t f = 0; f < frames; ++f) uv += u[f] * v[f], uu += u[f] * u[f], vv += v[f] * v[f];
+        ASSERT_GT(vv, 0.0);
+        EXPECT_GT(uv / std::sqrt(uu * vv), 0.95) << "sensor " << ch;  // measured 0.984, 0.985
+        EXPECT_NEAR(std::sqrt(uu / vv), 1.0, 0.05) << "sensor " << ch;  // 1.005, 1.003
+    }
 }

@@ -75,6 +75,11 @@ public:
     int nx() const { return nx_; }
     int ny() const { return ny_; }
     bool on_plate(double x_m, double y_m) const;
+    // Grid node (ix, iy) sits at (origin_x + ix h, origin_y + iy h); node_inside: on the
+    // plate (the simply supported edge lies on the first node outside).
+    double origin_x_m() const { return x0_; }
+    double origin_y_m() const { return y0_; }
+    bool node_inside(int ix, int iy) const { return mask_[static_cast<std::size_t>(iy) * nx_ + ix] != 0.0f; }
     // Mean bending stiffness over mass (m^2/s): the bending wave's phase speed is
     // sqrt(omega kappa), its group speed twice that.
     double kappa() const { return kappa_mean_; }
