@@ -5,7 +5,7 @@
 # worst first (by tile exact inside, then line exact).
 #
 # usage: bench/pavement_family.sh [--role dev|heldout] [--slab NAME]... [--fresh]
-# Environment: STEPS (the tour's, default 100: ~55 inside, ~45 outside), SIM_ARGS (more `niw sim pavement` options, e.g. "--tap-at 0" for taps
+# Environment: SEED (library and tour, default 1), STEPS (the tour's, default 100: ~55 inside, ~45 outside), SIM_ARGS (more `niw sim pavement` options, e.g. "--tap-at 0" for taps
 # trimmed to sample 0, "--units counts --dc 0.01"; the files go to a folder named by
 # SIM_TAG: build/pavement-family/NAME/VARIANT/), LOCATE_ARGS (more `niw locate` options), NIW (default build/bin/niw).
 # The library and walk are kept and made again only when the simulator's options change
@@ -38,9 +38,9 @@ tag=${SIM_TAG:-}
   fi
   d=$out/$name${tag:+/$tag}; mkdir -p "$d"
   lib=$d/lib
-  # Library (seed 1 draws) and walk (seed 1's walk draws: other streams) in one run: the
+  # Library and walk (the same seed's tap and walk draws: other streams) in one run: the
   # plate simulates its grid once per sensor for both.
-  sim="--slab $name --seed 1 --steps ${STEPS:-100} ${SIM_ARGS:-}"
+  sim="--slab $name --seed ${SEED:-1} --steps ${STEPS:-100} ${SIM_ARGS:-}"
   if [ -n "$fresh" ] || [ "$(cat "$d/sim.cmd" 2>/dev/null)" != "$sim" ] || [ ! -f "$lib/footprints.csv" ] || [ ! -f "$d/walk.wav" ]; then
     rm -rf "$lib"
     TIMEFORMAT=%U  # CPU seconds (user) of the simulation, for the table
