@@ -86,8 +86,10 @@ Other slabs (docs/pavement-slabs.md):
                       (starting from the family's c8-plate-joint)
   --material NAME     concrete, asphalt or wood (Young's modulus, density, loss)
   --inhomogeneity X   plate: relative spread of stiffness and density (0 to 0.5)
-  --joint X0,Y0,X1,Y1 plate: an expansion joint along that segment (repeatable; the first
-                      replaces the slab's own)
+  --joint X0,Y0,X1,Y1[,RATIO]
+                      plate: an expansion joint along that segment, its bending
+                      stiffness RATIO times the slab's (default 0.05; repeatable; the
+                      first replaces the slab's own)
   --no-joints         plate: none
   --outline X,Y,...   plate: the slab's outline, a polygon of at least 3 corners
   --subgrade K        plate: Winkler subgrade modulus, N/m^3 (0: none)
@@ -293,8 +295,9 @@ bool parse_family_option(int argc, char** argv, int& i, Options& o)
         o.layout = v;
     } else if (take_option(argc, argv, i, "--joint", v)) {
         const std::vector<double> x = parse_numbers("--joint", v);
-        if (x.size() != 4) throw UsageError{"--joint: '" + v + "' is not X0,Y0,X1,Y1"};
-        o.joints.push_back({{x[0], x[1]}, {x[2], x[3]}, 0.05});
+        if ((x.size() != 4 && x.size() != 5) || (x.size() == 5 && !(x[4] > 0 && x[4] <= 1)))
+            throw UsageError{"--joint: '" + v + "' is not X0,Y0,X1,Y1[,RATIO] (RATIO in (0, 1])"};
+        o.joints.push_back({{x[0], x[1]}, {x[2], x[3]}, x.size() == 5 ? x[4] : 0.05});
     } else if (take_option(argc, argv, i, "--outline", v)) {
         const std::vector<double> x = parse_numbers("--outline", v);
         if (x.size() < 6 || x.size() % 2) throw UsageError{"--outline: '" + v + "' is not at least 3 corners X,Y,X,Y,..."};

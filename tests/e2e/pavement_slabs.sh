@@ -68,7 +68,7 @@ for r in s:  # no step inside a stretch
 PY
 "$niw" sim pavement $plate -o "$work/pwalk2.wav" --truth "$work/ptruth2.csv" --steps 40 2>/dev/null
 check "plate: the same options, the same bytes" sh -c "cmp -s '$work/pwalk.wav' '$work/pwalk2.wav' && cmp -s '$work/ptruth.csv' '$work/ptruth2.csv'"
-"$niw" sim pavement $plate -o "$work/pwalk3.wav" --steps 40 --inhomogeneity 0.3 --joint 1,-1,1,4 2>/dev/null
+"$niw" sim pavement $plate -o "$work/pwalk3.wav" --steps 40 --inhomogeneity 0.3 --joint 1,-1,1,4,0.1 2>/dev/null
 check "plate: another field and joint, other bytes" sh -c "! cmp -s '$work/pwalk.wav' '$work/pwalk3.wav'"
 
 # --- library variants (the seed's modal slab: quick) -------------------------------------------
@@ -153,6 +153,7 @@ fails_one_line "unknown slab" "granite" --slab granite $o
 fails_one_line "unknown model" "--model" --model fem $o
 fails_one_line "slab and model disagree" "is modal" --slab c12-modal-seed --model plate $o
 fails_one_line "a joint of three numbers" "--joint" --model plate --joint 1,2,3 $o
+fails_one_line "a joint's ratio above 1" "RATIO" --model plate --joint 1,2,3,4,2 $o
 fails_one_line "an outline of two corners" "--outline" --model plate --outline 0,0,1,1 $o
 fails_one_line "sensors off the outline" "sensor is off the slab" --model plate --outline 0,0,2.5,0,2.5,3,0,3 $o
 fails_one_line "plate options on the modal slab" "--model plate" --slab c12-modal-seed --inhomogeneity 0.2 $o
