@@ -1,6 +1,6 @@
 // The pavement simulators' speed (docs/pavement-slabs.md; target: a 35-corner library
 // and a ~40-step walk of one slab well under a minute on one core): the plate's grid step
-// (node updates per second) and, once each, a whole library and tour of the issue's
+// (node updates per second) and, once each, a whole library and tour of the
 // plate slab (c8-plate-joint: 8 cm, 44.1 kHz, 8 sensors, 5600 nodes) and of the seed's
 // modal slab, rendered as `niw sim pavement --slab NAME --library DIR -o WALK` does.
 #include <benchmark/benchmark.h>

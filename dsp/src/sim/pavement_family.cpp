@@ -86,7 +86,7 @@ std::vector<SlabSpec> make_family()
                            6.4, 5.8, "8 cm asphalt (high loss), 6.4 x 5.8 m, 5 sensors in a row beyond the boundary"));
     f.push_back(modal_slab("c10-modal-lobby", "heldout", "concrete", 0.10, 12000, area(4, 4, 3.2, 2.8), 7, L::around, 0.8,
                            {-2.6, -1.8}, 8.1, 6.9, "a lobby, 10 cm concrete, 8.1 x 6.9 m, 7 sensors around, 0.8 x 0.7 m tiles"));
-    // The slab: 8 cm, inhomogeneous, an expansion joint 0.8 m beside the area, an
+    // A slab a user met: 8 cm, inhomogeneous, an expansion joint 0.8 m beside the area, an
     // irregular outline, 8 sensors at 44.1 kHz, 35 corners.
     f.push_back(plate_slab("c8-plate-joint", "dev", "concrete", 0.08, 44100, PavementArea{}, 8, L::arc, 2.0, default_plate_outline(),
                            {{{3.3, -1.5}, {3.2, 4.6}, 0.05}}, 0.15, 0.0, 1000, 11,
