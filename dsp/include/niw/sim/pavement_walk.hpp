@@ -71,6 +71,9 @@ struct WalkParams {
     enum class Shoes { hard, soft, alternate } shoes = Shoes::alternate;
 };
 
+// The shoe of a lane's steps: WalkParams::shoes, alternating per lane by default.
+Shoe lane_shoe(const WalkParams& w, int lane);
+
 struct StepTruth {
     double t_s = 0.0;
     double x_m = 0.0, y_m = 0.0;
@@ -93,6 +96,10 @@ struct NoiseParams {
 // (1.0 = 9.80665 m/s^2: the samples stay well inside +-1 for a float WAV), with noise.
 std::vector<float> render(const PavementSlab& slab, std::span<const Strike> strikes, double seconds,
                           const NoiseParams& noise, std::uint64_t seed, std::uint64_t stream);
+
+// Adds the white sensor noise of `render` (in g) to a recording: stream 0 is the walk's,
+// 1, 2, ... the library's taps.
+void add_sensor_noise(std::span<float> out, const NoiseParams& noise, std::uint64_t seed, std::uint64_t stream);
 
 // Strikes for the steps (each step's pulse from its shoe, varied).
 std::vector<Strike> step_strikes(std::span<const StepTruth> steps, const WalkParams& w, std::uint64_t seed);
