@@ -91,6 +91,48 @@ void BM_WarpedFbeBank36(benchmark::State& state)
 }
 BENCHMARK(BM_WarpedFbeBank36)->ArgName("kind")->Arg(0)->Arg(1)->Arg(2)->UseRealTime();
 
+// The same bank with every channel's gains ramping all the time: each channel's taps are
+// sent anew every 12 blocks (alternating between two designs; the 20 ms ramp restarts
+// before it ends). The designs are made before the clock starts: what is timed is the filter's work while ramping (the taps' design is message
+// time). Argument: 0 linear phase, 1 low delay.
+void BM_WarpedFbeBank36Ramping(benchmark::State& state)
+{
+    niw::eq::FbeConfig c = niw::eq::default_fbe_config(kRate);
+    c.low_delay = state.range(0) == 1;
+    niw::eq::WarpedFirBank bank(kChannels, niw::eq::fbe_tap_count(c), c.warp, 960);
+    std::vector<std::vector<double>> taps[2];
+    for (int ch = 0; ch < kChannels; ++ch) {
+        taps[0].push_back(niw::eq::fbe_taps(c, gains_for(ch, c.bands)));
+        taps[1].push_back(niw::eq::fbe_taps(c, gains_for(ch + 7, c.bands)));
+        bank.set_taps(ch, taps[0].back());
+    }
+    auto x = noise_blocks();
+    std::vector<std::vector<float>> y(kChannels, std::vector<float>(kBlock));
+    std::vector<const float*> in;
+    std::vector<float*> out;
+    for (int ch = 0; ch < kChannels; ++ch) {
+        in.push_back(x[static_cast<std::size_t>(ch)].data());
+        out.push_back(y[static_cast<std::size_t>(ch)].data());
+    }
+    // Every block every twelfth channel starts a new ramp (staggered): each
+    // channel's ramp restarts every 12 blocks (768 samples), before its 960 end, so every
+    // channel is always ramping.
+    std::size_t block = 0;
+    double cpu = 0.0;
+    for (auto _ : state) {
+        for (std::size_t ch = block % 12; ch < kChannels; ch += 12)
+            bank.set_taps(static_cast<int>(ch), taps[(block / 12) % 2][ch]);
+        const double t0 = cpu_now();
+        bank.process(in.data(), out.data(), kBlock);
+        cpu += cpu_now() - t0;
+        benchmark::DoNotOptimize(y[0][0]);
+        ++block;
+    }
+    const double slope = (1 + c.warp) / (1 - c.warp);
+    report(state, cpu, c.low_delay ? 0.0 : (niw::eq::fbe_tap_count(c) - 1) / 2 * slope);
+}
+BENCHMARK(BM_WarpedFbeBank36Ramping)->ArgName("kind")->Arg(0)->Arg(1)->UseRealTime();
+
 // 36 single-channel equalisers, block by block (the Pd objects' way).
 void BM_WarpedFbeMono36(benchmark::State& state)
 {

@@ -11,6 +11,7 @@
 
 #include "common.hpp"
 #include "niw/eq/audio.hpp"
+#include "niw/eq/auto_design.hpp"
 #include "niw/eq/compensation.hpp"
 #include "niw/eq/warp.hpp"
 #include "verbs.hpp"
@@ -44,15 +45,30 @@ added delay.
      fbe-lowdelay     the same gains through its minimum-phase low-delay version
   --band LO,HI        the band to correct, Hz (default 20,800: the vibrotactile band)
 
+The fbe methods choose their size for the response given: banks are tried from the
+cheapest up (16, 24, 32, 48, 64, 96, 128, 192, 256 bands, the low-delay order equal to the
+bands, each with the band's upper edge at 0.8, 0.7 and 0.9 of the warped axis) and the
+first that keeps the corrected response within --target over the band, with an added
+delay within --max-delay (fbe-lowdelay) and at most --max-taps taps, is kept; the line
+"chose: ..." says which and why. Where the tile's low-frequency roll-off lies further
+under its level than --max-boost allows, the target is judged from the frequency the
+boost reaches (said so). --bands, --warp and --lowdelay-order fix what they name.
+
 Extensions:
   --order N           fir and inverse: FIR order, N + 1 taps, 1 to 4096 (default 14)
-  --bands K           fbe methods: subband gains from DC to Nyquist, 2 to 257 (default 64)
+  --bands K           fbe methods: subband gains from DC to Nyquist, 2 to 257 (default: chosen)
   --warp W            fbe methods: the allpass coefficient, |W| < 1; or `bark` (Smith and
                       Abel's Bark-matched value for the rate, 0.766 at 48 kHz) or `band`
                       (the band's upper edge at 0.8 of the warped axis: 0.9665 for 800 Hz
                       at 48 kHz) (default band: the vibrotactile band is far below the
-                      ear's scale, and Bark spends most bands above it)
+                      ear's scale, and Bark spends most bands above it) (default: chosen
+                      among `band`-like warps, the band's edge at 0.8, 0.7 or 0.9)
   --lowdelay-order P  fbe-lowdelay: the minimum-phase filter's order (default: K)
+  --target DB         fbe methods: the band target the size is chosen for, +-DB, 0.1 to 20
+                      (default 1.5)
+  --max-delay MS      fbe-lowdelay: the largest added delay a chosen size may have (default 2)
+  --max-taps N        fbe methods: the most taps a chosen size may run per channel, the CPU
+                      limit, 2 to 4097 (default 257)
   --max-boost DB      regularisation: no more boost than this in band, 0 to 60 (default 20)
   --margin R          inverse: the largest pole radius accepted, in (0, 1) (default 0.999)
   --gains FILE        fbe methods: write the subband gains as CSV band,centre_hz,gain
@@ -71,8 +87,10 @@ struct Options {
     std::string ir, out, gains_out, response_out;
     eq::Method method = eq::Method::fbe_lowdelay;
     double lo = 20.0, hi = 800.0;
-    int order = 14, bands = eq::kBandDesignBands, lowdelay_order = 0;
-    std::string warp = "band";
+    int order = 14, bands = 0, lowdelay_order = 0;  // bands 0: chosen
+    std::string warp;                                 // "": chosen
+    double target = 1.5, max_delay = 2.0;
+    long max_taps = 257;
     double max_boost = 20.0, margin = 0.999;
 };
 
@@ -113,6 +131,15 @@ Options parse(int argc, char** argv)
                 if (const char* why = eq::validate_warp(w)) throw UsageError{std::string("--warp: ") + why};
             }
             o.warp = v;
+        } else if (take_option(argc, argv, i, "--target", v)) {
+            o.target = parse_finite("--target", v);
+            if (o.target < 0.1 || o.target > 20) throw UsageError{"--target: '" + v + "' is not 0.1 to 20 dB"};
+        } else if (take_option(argc, argv, i, "--max-delay", v)) {
+            o.max_delay = parse_finite("--max-delay", v);
+            if (!(o.max_delay > 0) || o.max_delay > 1000) throw UsageError{"--max-delay: '" + v + "' is not 0 to 1000 ms"};
+        } else if (take_option(argc, argv, i, "--max-taps", v)) {
+            o.max_taps = parse_integer("--max-taps", v);
+            if (o.max_taps < 2 || o.max_taps > 4097) throw UsageError{"--max-taps: '" + v + "' is not 2 to 4097"};
         } else if (take_option(argc, argv, i, "--max-boost", v)) {
             o.max_boost = parse_finite("--max-boost", v);
             if (o.max_boost < 0 || o.max_boost > 60) throw UsageError{"--max-boost: '" + v + "' is not 0 to 60 dB"};
@@ -167,14 +194,30 @@ int eq_design(int argc, char** argv)
     d.order = o.order;
     d.max_boost_db = o.max_boost;
     d.stable_radius = o.margin;
-    d.fbe.bands = o.bands;
     d.fbe.order = o.lowdelay_order;
-    d.fbe.warp = o.warp == "bark" ? eq::bark_warp(rate)
-                 : o.warp == "band" ? d.fbe.warp
-                                    : std::stod(o.warp);
+    eq::AutoFixed fixed;
+    if (o.bands > 0) fixed.bands = o.bands;
+    if (o.lowdelay_order > 0) fixed.order = o.lowdelay_order;
+    if (!o.warp.empty())
+        fixed.warp = o.warp == "bark" ? eq::bark_warp(rate) : o.warp == "band" ? d.fbe.warp : std::stod(o.warp);
     const eq::Spectrum tile(ir.samples, rate);
-    const eq::Compensation c = eq::design_compensation(tile, d);
-    const eq::Figures f = eq::evaluate(tile, c, o.lo, o.hi);
+    const bool fbe = o.method == eq::Method::fbe || o.method == eq::Method::fbe_lowdelay;
+    std::string chose;
+    eq::Compensation c;
+    eq::Figures f;
+    if (fbe) {
+        eq::AutoLimits lim;
+        lim.target_db = o.target;
+        lim.max_delay_ms = o.max_delay;
+        lim.max_taps = static_cast<std::size_t>(o.max_taps);
+        eq::AutoChoice a = eq::auto_design(tile, d, fixed, lim);
+        chose = a.why;
+        c = std::move(a.compensation);
+        f = a.figures;
+    } else {
+        c = eq::design_compensation(tile, d);
+        f = eq::evaluate(tile, c, o.lo, o.hi);
+    }
     const std::vector<double> h = c.impulse_response(std::max<std::size_t>(ir.samples.size(), std::size_t{1} << 16));
     eq::write_mono_wav(o.out, rate, h);
 
@@ -210,6 +253,7 @@ int eq_design(int argc, char** argv)
     else
         std::printf(" (%d bands, warp %.4f, %zu taps)\n", c.fbe.bands, c.warp, c.taps.size());
     std::printf("band: %g-%g Hz at %g Hz\n", o.lo, o.hi, rate);
+    if (!chose.empty()) std::printf("chose: %s\n", chose.c_str() + 6);
     std::printf("in-band deviation before: +-%.2f dB (max-min %.2f dB)\n", f.before.plus_minus(), f.before.peak_to_peak());
     std::printf("in-band deviation: +-%.2f dB (max-min %.2f dB)\n", f.after.plus_minus(), f.after.peak_to_peak());
     std::printf("added delay: %.3f ms (%.0f samples)\n", 1000.0 * f.added_delay / rate, f.added_delay);

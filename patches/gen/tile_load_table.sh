@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Writes patches/tables/tile-loads.csv (and its copy help/tile-loads.csv for [niw/fbeq~]'s
 # help patch): the load table of the simulated tile (`niw sim tile`) for [niw/fbeq~ 64 band
-# 1]: at 0, 250, 500, 750 and 1000 N, the subband gains `niw eq design` fits (64 bands,
-# warp band, fbe-lowdelay: its defaults), in dB. A real floor would use its tiles'
+# 1]: every 250 N from 0 to 1500 N, the subband gains `niw eq design` fits with that bank
+# fixed (--bands 64 --warp band, fbe-lowdelay), in dB. A load between rows morphs the two
+# rows' curves (niw/eq/adaptive.hpp), which follows the modes as they move (docs/eq.md). A real floor would use its tiles'
 # measured responses instead (niw eq design --ir MEASURED.wav --gains ...).
 # Run from the top after `make`:   patches/gen/tile_load_table.sh
 set -eu
@@ -14,12 +15,13 @@ out=$top/patches/tables/tile-loads.csv
 {
   echo "# The simulated tile's load table for [niw/fbeq~ 64 band 1] at 48 kHz: subband gains in dB"
   echo "# (band 0 at DC) that niw eq design fits at each load. Written by patches/gen/tile_load_table.sh."
+  echo "# Loads between rows: the rows' curves aligned and morphed (docs/eq.md)."
   printf 'load_n'
   for i in $(seq 0 63); do printf ',db_%d' "$i"; done
   echo
-  for load in 0 250 500 750 1000; do
+  for load in 0 250 500 750 1000 1250 1500; do
     "$niw" sim tile --load "$load" -o "$tmp/ir.wav"
-    "$niw" eq design --ir "$tmp/ir.wav" --gains "$tmp/g.csv" -o "$tmp/f.wav" >/dev/null
+    "$niw" eq design --ir "$tmp/ir.wav" --bands 64 --warp band --gains "$tmp/g.csv" -o "$tmp/f.wav" >/dev/null
     /usr/bin/python3 -c '
 import math, sys
 rows = open(sys.argv[1]).read().split("\n")[1:]

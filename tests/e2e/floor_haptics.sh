@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # patches/floor-haptics.pd end to end, real parts only: `niw sim floor` streams a walk
 # across the floor as /niw/floor/frame over UDP in real time into pd -nosound running the
-# patch ([niw/floor] -> 36 x [floor-haptics-tile K] with [niw/fbeq~ 64 band 1] -> [dac~
-# 1..36]), which records its 36 outputs with [writesf~ 36]. From the frames the simulator
+# patch ([niw/floor] -> [clone 36 floor-haptics-tile] -> one [niw/fbeq~ -channels 36 64
+# band 1] -> [dac~ 1..36]), which records its 36 outputs with [writesf~ 36]. From the frames the simulator
 # wrote, the test finds every footstep offline (a tile's load, the sum of its four
 # sensors, rising through 40 N; re-armed below 20 N) and checks that
 #   - pd reports the same steps, tile by tile, in the same order;
@@ -10,9 +10,10 @@
 #     (relative to the first step, within 40 ms: frames arrive every 10 ms over UDP and pd
 #     runs on the system clock), the bursts on the channels in the order of the steps;
 #   - the channels of tiles never stepped on stay silent;
-#   - the equalisers followed their tiles' loads (status: a tile stepped on made new taps
-#     as its load changed; one that never carried a load did not);
-#   - nothing printed an error.
+#   - the equaliser's channels followed their tiles' loads (status: a tile stepped on made
+#     new taps as its load changed; one that never carried a load did not);
+#   - opening the patch prints no line twice (the load table: one line), and nothing
+#     printed an error.
 set -u
 . "$(dirname "$0")/lib/common.sh"
 py=/usr/bin/python3
@@ -23,8 +24,10 @@ pd -nogui -nosound -r 48000 -noprefs -stderr -path "$top/build/pd" -open "$top/p
    -open "$lib/remote.pd" -send "test-remote listen $remote" -send "floor-haptics-listen $listen" \
    -send "floor-haptics-record $work/out.wav" -send "pd dsp 1" > "$work/pd.txt" 2>&1 &
 check "floor-haptics.pd listens on the port it was given" wait_for_lines "$work/pd.txt" "listening on port $listen" 1 10
-check "all 36 equalisers read their load table" wait_for_lines "$work/pd.txt" "tile-loads.csv: 5 loads, 0-1000 N, 64 bands" 36 10
+check "the equaliser read its load table" wait_for_lines "$work/pd.txt" "tile-loads.csv: .* loads, 0-1500 N, 64 bands" 1 10
 sleep 0.5
+check "the load table is reported once" test "$(grep -c 'tile-loads.csv' "$work/pd.txt")" -eq 1
+check "opening the patch printed no line twice" test -z "$(sort "$work/pd.txt" | uniq -d)"
 "$niw" sim floor --script cross --seconds 6 --rate 100 --noise 0.57 --seed 3 --udp "localhost:$listen" \
   -o "$work/frames.csv" --truth "$work/truth.csv" 2> "$work/sim.txt"
 check "niw sim floor streamed the walk" test -s "$work/frames.csv"
@@ -97,11 +100,12 @@ if len(bursts) == len(steps):
     rel_b = np.array([tt for tt, _ in bursts]) - bursts[0][0]
     err = np.max(np.abs(rel_s - rel_b))
     check(f"each burst at its step's time relative to the first within 40 ms (largest {1000 * err:.1f} ms)", err < 0.040)
-# the equalisers' status, 36 of them: loadupdates > 1 only where a load came and went
-ups = [int(v) for v in re.findall(r"floor-haptics-eq: loadupdates (\d+)", con)]
+# the equaliser's status, a list of 36: loadupdates > 1 only where a load came and went
+found = re.search(r"floor-haptics-eq: loadupdates((?: \d+)+)", con)
+ups = [int(v) for v in found.group(1).split()] if found else []
 loaded = int(np.sum(loads.max(axis=0) >= 2.5))
 moved = sum(1 for u in ups if u > 1)
-check(f"36 equalisers reported; {moved} made new taps as their loads changed: at least the {len(stepped)} "
+check(f"36 channels reported; {moved} made new taps as their loads changed: at least the {len(stepped)} "
       f"stepped on, at most the {loaded} that ever carried 2.5 N", len(ups) == 36 and len(stepped) <= moved <= loaded)
 check("no error on the console", "error" not in con.lower())
 done()

@@ -19,7 +19,92 @@ std::vector<double> to_db(std::span<const double> gains)
     return db;
 }
 
+// The alignment's fine grid: this many points per band.
+constexpr int kUp = 4;
+// How far (in bands) a feature may move between two rows, as a share of the bands.
+constexpr double kReach = 0.25;
+// The cost of a step off the diagonal (dB), so flat stretches stay aligned one to one.
+constexpr double kBendCost = 0.02;
+
+// The row in dB at a fine position (linear between bands).
+double fine(const std::vector<double>& db, double x)
+{
+    const double p = x / kUp;
+    const std::size_t i = std::min(static_cast<std::size_t>(p), db.size() - 2);
+    const double f = p - static_cast<double>(i);
+    return (1.0 - f) * db[i] + f * db[i + 1];
+}
+
 }  // namespace
+
+void LoadGainTable::align(std::size_t i)
+{
+    const std::vector<double>&A = db_[i], &B = db_[i + 1];
+    Path& path = paths_[i];
+    path.a.clear();
+    path.b.clear();
+    if (bands_ < 2) return;
+    const int U = static_cast<int>(bands_ - 1) * kUp + 1;
+    const int R = std::max(kUp, static_cast<int>(kReach * U));
+    std::vector<double> a(static_cast<std::size_t>(U)), b(static_cast<std::size_t>(U));
+    for (int u = 0; u < U; ++u) {
+        a[static_cast<std::size_t>(u)] = fine(A, u);
+        b[static_cast<std::size_t>(u)] = fine(B, u);
+    }
+    // Local cost: the levels' and the slopes' differences (the slope pairs a notch's
+    // flanks even when the mode's depth changed with the load).
+    auto slope = [&](const std::vector<double>& v, int u) {
+        const int l = std::max(u - 1, 0), h = std::min(u + 1, U - 1);
+        return (v[static_cast<std::size_t>(h)] - v[static_cast<std::size_t>(l)]) / (h - l) * kUp;
+    };
+    auto cost = [&](int u, int w) {
+        return std::fabs(a[static_cast<std::size_t>(u)] - b[static_cast<std::size_t>(w)]) +
+               std::fabs(slope(a, u) - slope(b, w));
+    };
+    const double inf = 1e300;
+    const std::size_t W = static_cast<std::size_t>(U);
+    std::vector<double> D(W * W, inf);
+    std::vector<unsigned char> from(W * W, 0);  // 0 diagonal, 1 from (u-1, w), 2 from (u, w-1)
+    for (int u = 0; u < U; ++u)
+        for (int w = std::max(0, u - R); w <= std::min(U - 1, u + R); ++w) {
+            const double c = cost(u, w);
+            const std::size_t at = static_cast<std::size_t>(u) * W + static_cast<std::size_t>(w);
+            if (u == 0 && w == 0) {
+                D[at] = c;
+                continue;
+            }
+            double best = inf;
+            unsigned char how = 0;
+            if (u > 0 && w > 0 && D[at - W - 1] < best) best = D[at - W - 1];
+            if (u > 0 && D[at - W] + kBendCost < best) {
+                best = D[at - W] + kBendCost;
+                how = 1;
+            }
+            if (w > 0 && D[at - 1] + kBendCost < best) {
+                best = D[at - 1] + kBendCost;
+                how = 2;
+            }
+            D[at] = best + c;
+            from[at] = how;
+        }
+    int u = U - 1, w = U - 1;
+    while (true) {
+        path.a.push_back(u);
+        path.b.push_back(w);
+        if (u == 0 && w == 0) break;
+        const unsigned char how = from[static_cast<std::size_t>(u) * W + static_cast<std::size_t>(w)];
+        if (how == 0) {
+            --u;
+            --w;
+        } else if (how == 1) {
+            --u;
+        } else {
+            --w;
+        }
+    }
+    std::reverse(path.a.begin(), path.a.end());
+    std::reverse(path.b.begin(), path.b.end());
+}
 
 void LoadGainTable::add(double load_n, std::span<const double> gains)
 {
@@ -35,6 +120,10 @@ void LoadGainTable::add(double load_n, std::span<const double> gains)
     loads_.insert(loads_.begin() + at, load_n);
     db_.insert(db_.begin() + at, std::move(db));
     bands_ = gains.size();
+    // The pairs the new row belongs to are aligned afresh (message time: this allocates).
+    if (loads_.size() > 1) paths_.insert(paths_.begin() + std::min<long>(at, static_cast<long>(paths_.size())), Path{});
+    for (long i = std::max<long>(at - 1, 0); i <= at && i + 1 < static_cast<long>(loads_.size()); ++i)
+        align(static_cast<std::size_t>(i));
 }
 
 void LoadGainTable::gains_at(double load_n, std::span<double> out) const
@@ -54,7 +143,30 @@ void LoadGainTable::gains_at(double load_n, std::span<double> out) const
     }
     const std::size_t lo = hi - 1;
     const double t = (load_n - loads_[lo]) / (loads_[hi] - loads_[lo]);
-    for (std::size_t b = 0; b < bands_; ++b) out[b] = std::pow(10.0, ((1.0 - t) * db_[lo][b] + t * db_[hi][b]) / 20.0);
+    const Path& path = paths_[lo];
+    if (blend_ == Blend::per_band || path.a.size() < 2) {
+        for (std::size_t b = 0; b < bands_; ++b) out[b] = std::pow(10.0, ((1.0 - t) * db_[lo][b] + t * db_[hi][b]) / 20.0);
+        return;
+    }
+    // Walk the path: each pair sits at (1 - t) a + t b with the level mixed the same way;
+    // the positions ascend, so one pass reads every band off the polyline.
+    const std::vector<double>&A = db_[lo], &B = db_[hi];
+    auto x_at = [&](std::size_t j) { return (1.0 - t) * path.a[j] + t * path.b[j]; };
+    auto v_at = [&](std::size_t j) { return (1.0 - t) * fine(A, path.a[j]) + t * fine(B, path.b[j]); };
+    std::size_t j = 0;
+    for (std::size_t band = 0; band < bands_; ++band) {
+        const double x = static_cast<double>(band) * kUp;
+        while (j + 2 < path.a.size() && x_at(j + 1) <= x) ++j;
+        const double x0 = x_at(j), x1 = x_at(j + 1);
+        double v;
+        if (x1 > x0) {
+            const double f = std::clamp((x - x0) / (x1 - x0), 0.0, 1.0);
+            v = (1.0 - f) * v_at(j) + f * v_at(j + 1);
+        } else {
+            v = 0.5 * (v_at(j) + v_at(j + 1));
+        }
+        out[band] = std::pow(10.0, v / 20.0);
+    }
 }
 
 void PresetTable::add(std::span<const double> params, std::span<const double> gains)

@@ -237,4 +237,35 @@ std::complex<double> FilterBankEqualiser::response(double omega) const
     return warped_fir_response(taps_, config_.warp, omega);
 }
 
+FilterBankEqualiserBank::FilterBankEqualiserBank(double rate_hz, const FbeConfig& config, int channels, double ramp_s)
+    : rate_hz_(rate_hz), ramp_s_(ramp_s), config_(config), channels_(channels)
+{
+    if (const char* why = validate(config)) throw std::invalid_argument(why);
+    if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw std::invalid_argument("the sample rate must be positive");
+    if (channels < 1 || channels > kMaxChannels) throw std::invalid_argument("channels must be 1 to 256");
+    configure(config);
+}
+
+void FilterBankEqualiserBank::configure(const FbeConfig& config)
+{
+    if (const char* why = validate(config)) throw std::invalid_argument(why);
+    std::vector<std::vector<double>> gains = gains_;
+    if (gains.empty() || config.bands != config_.bands)
+        gains.assign(static_cast<std::size_t>(channels_), std::vector<double>(static_cast<std::size_t>(config.bands), 1.0));
+    auto bank = std::make_unique<WarpedFirBank>(channels_, fbe_tap_count(config), config.warp,
+                                                static_cast<std::size_t>(std::max(0.0, ramp_s_ * rate_hz_)));
+    for (int c = 0; c < channels_; ++c) bank->set_taps_now(c, fbe_taps(config, gains[static_cast<std::size_t>(c)]));
+    config_ = config;
+    gains_ = std::move(gains);
+    bank_ = std::move(bank);
+}
+
+void FilterBankEqualiserBank::set_gains(int channel, std::span<const double> gains)
+{
+    if (channel < 0 || channel >= channels_) throw std::invalid_argument("no such channel");
+    const std::vector<double> taps = fbe_taps(config_, gains);  // throws before anything changes
+    bank_->set_taps(channel, taps);
+    gains_[static_cast<std::size_t>(channel)].assign(gains.begin(), gains.end());
+}
+
 }  // namespace niw::eq

@@ -32,12 +32,11 @@ void check_taps(std::span<const double> taps, std::size_t max_taps)
         if (!std::isfinite(t)) throw std::invalid_argument("taps must be finite numbers");
 }
 
-// The tap at ramp position j (1 .. len) of a ramp from target + diff to target:
-// exactly target at j = len.
-inline double ramp_tap(double target, double diff, std::size_t left_after)
-{
-    return target + diff * static_cast<double>(left_after);
-}
+// A ramp's step per sample from the tap in use now to its target; the tap `left` samples
+// before the ramp's end is target + step * left (exactly the target at its end). One
+// channel and the bank compute both the same way (in float), so a bank channel gives the
+// samples a single filter gives, to the bit, ramps included.
+inline float ramp_step(float now, float target, double len) { return static_cast<float>((now - target) / len); }
 
 // N stages k .. k+N-1 of the chain in one pass over the chunk, with steady taps: the
 // chunk is read and written once instead of N times, and the N recursions overlap. Each
@@ -75,6 +74,57 @@ inline void fused_stages(std::size_t k, std::size_t K, std::size_t m, C lam, V* 
     if (k + N - 1 == K - 1) z[(k + N - 1) * stride + g] = zz[N];
 }
 
+// The same N stages with ramping taps: stage j's tap at sample i is tg + df * pos[i],
+// pos[i] the samples left in the ramp after sample i (0 once it has ended).
+template <std::size_t N, class V, class C>
+inline void fused_ramp_stages(std::size_t k, std::size_t K, std::size_t m, C lam, V* a, V* y, V* z, const V* tg,
+                              const V* df, const V* pos, std::size_t stride, std::size_t g)
+{
+    V zz[N + 1], tt[N], dd[N];
+#pragma GCC unroll 16
+    for (std::size_t j = 0; j <= N; ++j) zz[j] = z[(k - 1 + j) * stride + g];
+#pragma GCC unroll 16
+    for (std::size_t j = 0; j < N; ++j) {
+        tt[j] = tg[(k + j) * stride + g];
+        dd[j] = df[(k + j) * stride + g];
+    }
+    for (std::size_t i = 0; i < m; ++i) {
+        V x = a[i * stride + g];
+        V acc = y[i * stride + g];
+        const V p = pos[i * stride + g];
+#pragma GCC unroll 16
+        for (std::size_t j = 0; j < N; ++j) {
+            const V v = zz[j] + lam * (zz[j + 1] - x);
+            zz[j] = x;
+            x = v;
+            acc += (tt[j] + dd[j] * p) * v;
+        }
+        zz[N] = x;
+        a[i * stride + g] = x;
+        y[i * stride + g] = acc;
+    }
+#pragma GCC unroll 16
+    for (std::size_t j = 0; j < N; ++j) z[(k - 1 + j) * stride + g] = zz[j];
+    if (k + N - 1 == K - 1) z[(k + N - 1) * stride + g] = zz[N];
+}
+
+// Stages k0 .. K-1 of the chain, four at a time and the rest one by one, steady or ramping.
+template <class V, class C>
+inline void run_stages(std::size_t K, std::size_t m, C lam, V* a, V* y, V* z, const V* cur, const V* tg, const V* df,
+                       const V* pos, bool ramp, std::size_t stride, std::size_t g)
+{
+    std::size_t k = 1;
+    for (; k + kFused - 1 < K; k += kFused) {
+        if (ramp) fused_ramp_stages<kFused, V, C>(k, K, m, lam, a, y, z, tg, df, pos, stride, g);
+        else fused_stages<kFused, V, C>(k, K, m, lam, a, y, z, cur, stride, g);
+    }
+    for (; k < K; ++k) {
+        if (ramp) fused_ramp_stages<1, V, C>(k, K, m, lam, a, y, z, tg, df, pos, stride, g);
+        else fused_stages<1, V, C>(k, K, m, lam, a, y, z, cur, stride, g);
+    }
+    if (K == 1) z[g] = a[(m - 1) * stride + g];
+}
+
 }  // namespace
 
 WarpedFir::WarpedFir(std::size_t max_taps, double lambda, std::size_t ramp_samples)
@@ -83,11 +133,13 @@ WarpedFir::WarpedFir(std::size_t max_taps, double lambda, std::size_t ramp_sampl
     if (const char* why = validate_warp(lambda)) throw std::invalid_argument(why);
     if (max_taps < 1) throw std::invalid_argument("a filter needs at least one tap");
     target_.assign(max_taps, 0.0);
-    diff_.assign(max_taps, 0.0);
+    tgf_.assign(max_taps, 0.0f);
+    step_.assign(max_taps, 0.0f);
     cur_.assign(max_taps, 0.0f);
     z_.assign(max_taps, 0.0f);
     a_.assign(kWarpedFirChunk, 0.0f);
     y_.assign(kWarpedFirChunk, 0.0f);
+    pos_.assign(kWarpedFirChunk, 0.0f);
 }
 
 void WarpedFir::reset() { std::fill(z_.begin(), z_.end(), 0.0f); }
@@ -97,8 +149,8 @@ void WarpedFir::set_taps_now(std::span<const double> taps)
     check_taps(taps, target_.size());
     std::fill(target_.begin(), target_.end(), 0.0);
     std::copy(taps.begin(), taps.end(), target_.begin());
-    for (std::size_t k = 0; k < cur_.size(); ++k) cur_[k] = static_cast<float>(target_[k]);
-    std::fill(diff_.begin(), diff_.end(), 0.0);
+    for (std::size_t k = 0; k < cur_.size(); ++k) cur_[k] = tgf_[k] = static_cast<float>(target_[k]);
+    std::fill(step_.begin(), step_.end(), 0.0f);
     ramp_left_ = 0;
 }
 
@@ -111,10 +163,9 @@ void WarpedFir::set_taps(std::span<const double> taps)
     }
     // The ramp starts from the taps in use now (mid-ramp too).
     for (std::size_t k = 0; k < target_.size(); ++k) {
-        const double now = cur_[k];
-        const double next = k < taps.size() ? taps[k] : 0.0;
-        target_[k] = next;
-        diff_[k] = (now - next) / static_cast<double>(ramp_len_);
+        target_[k] = k < taps.size() ? taps[k] : 0.0;
+        tgf_[k] = static_cast<float>(target_[k]);
+        step_[k] = ramp_step(cur_[k], tgf_[k], static_cast<double>(ramp_len_));
     }
     ramp_left_ = ramp_len_;
 }
@@ -128,10 +179,9 @@ std::size_t WarpedFir::process(const float* in, float* out, std::size_t n) noexc
     float* a = a_.data();
     float* y = y_.data();
     float* z = z_.data();
+    float* pos = pos_.data();
     while (n > 0) {
-        std::size_t m = std::min(n, kWarpedFirChunk);
-        // A chunk either lies wholly inside the ramp or wholly after it.
-        if (ramp_left_ > 0) m = std::min(m, ramp_left_);
+        const std::size_t m = std::min(n, kWarpedFirChunk);
         for (std::size_t i = 0; i < m; ++i) {
             float x = in[i];
             if (!std::isfinite(x)) {
@@ -141,43 +191,19 @@ std::size_t WarpedFir::process(const float* in, float* out, std::size_t n) noexc
             a[i] = x;
         }
         const bool ramp = ramp_left_ > 0;
-        auto tap = [&](std::size_t k, std::size_t i) -> float {
-            return ramp ? static_cast<float>(ramp_tap(target_[k], diff_[k], ramp_left_ - i - 1)) : cur_[k];
-        };
-        for (std::size_t i = 0; i < m; ++i) y[i] = tap(0, i) * a[i];
-        std::size_t k0 = 1;
-        if (!ramp)
-            for (; k0 + kFused - 1 < K; k0 += kFused) fused_stages<kFused, float, float>(k0, K, m, lam, a, y, z, cur_.data(), 1, 0);
-        for (std::size_t k = k0; k < K; ++k) {
-            float prev_in = z[k - 1];
-            float prev = z[k];
-            if (ramp) {
-                for (std::size_t i = 0; i < m; ++i) {
-                    const float v = prev_in + lam * (prev - a[i]);
-                    prev_in = a[i];
-                    a[i] = v;
-                    prev = v;
-                    y[i] += tap(k, i) * v;
-                }
-            } else {
-                const float c = cur_[k];
-                for (std::size_t i = 0; i < m; ++i) {
-                    const float v = prev_in + lam * (prev - a[i]);
-                    prev_in = a[i];
-                    a[i] = v;
-                    prev = v;
-                    y[i] += c * v;
-                }
-            }
-            z[k - 1] = prev_in;
-            if (k == K - 1) z[k] = prev;
+        if (ramp) {
+            const float left = static_cast<float>(ramp_left_);
+            for (std::size_t i = 0; i < m; ++i) pos[i] = std::max(left - static_cast<float>(i + 1), 0.0f);
+            for (std::size_t i = 0; i < m; ++i) y[i] = (tgf_[0] + step_[0] * pos[i]) * a[i];
+        } else {
+            for (std::size_t i = 0; i < m; ++i) y[i] = cur_[0] * a[i];
         }
-        if (K == 1) z[0] = a[m - 1];
+        run_stages<float, float>(K, m, lam, a, y, z, cur_.data(), tgf_.data(), step_.data(), pos, ramp, 1, 0);
         std::memcpy(out, y, m * sizeof(float));
         if (ramp) {
-            ramp_left_ -= m;
-            for (std::size_t k = 0; k < cur_.size(); ++k)
-                cur_[k] = static_cast<float>(ramp_tap(target_[k], diff_[k], ramp_left_));
+            ramp_left_ -= std::min(ramp_left_, m);
+            const float left = static_cast<float>(ramp_left_);
+            for (std::size_t k = 0; k < K; ++k) cur_[k] = tgf_[k] + step_[k] * left;
         }
         in += m;
         out += m;
@@ -198,10 +224,11 @@ struct WarpedFirBank::Impl {
     int groups;
     std::size_t taps;
     float lambda;
-    std::size_t ramp_len, ramp_left = 0;
-    std::vector<v4sf> target, diff, cur;  // [k * groups + g]
+    std::size_t ramp_len;
+    std::vector<v4sf> target, step, cur;  // [k * groups + g]
     std::vector<v4sf> z;                  // [k * groups + g]
-    std::vector<v4sf> a, y;               // [i * groups + g]
+    std::vector<v4sf> a, y, pos;          // [i * groups + g]
+    std::vector<v4sf> left;               // [g]: each channel's samples left in its ramp
 };
 
 WarpedFirBank::WarpedFirBank(int channels, std::size_t max_taps, double lambda, std::size_t ramp_samples)
@@ -218,11 +245,13 @@ WarpedFirBank::WarpedFirBank(int channels, std::size_t max_taps, double lambda, 
     const std::size_t kg = max_taps * static_cast<std::size_t>(d.groups);
     const v4sf zero = {0, 0, 0, 0};
     d.target.assign(kg, zero);
-    d.diff.assign(kg, zero);
+    d.step.assign(kg, zero);
     d.cur.assign(kg, zero);
     d.z.assign(kg, zero);
     d.a.assign(kBankChunk * static_cast<std::size_t>(d.groups), zero);
     d.y.assign(kBankChunk * static_cast<std::size_t>(d.groups), zero);
+    d.pos.assign(kBankChunk * static_cast<std::size_t>(d.groups), zero);
+    d.left.assign(static_cast<std::size_t>(d.groups), zero);
 }
 
 WarpedFirBank::~WarpedFirBank() { delete impl_; }
@@ -240,18 +269,40 @@ void WarpedFirBank::set_taps(int channel, std::span<const double> taps)
     check_taps(taps, d.taps);
     const std::size_t G = static_cast<std::size_t>(d.groups);
     const std::size_t g = static_cast<std::size_t>(channel) / 4, l = static_cast<std::size_t>(channel) % 4;
-    const double len = static_cast<double>(std::max<std::size_t>(d.ramp_len, 1));
     for (std::size_t k = 0; k < d.taps; ++k) {
-        for (std::size_t gg = 0; gg < G; ++gg)
-            for (std::size_t ll = 0; ll < 4; ++ll) {
-                v4sf& t = d.target[k * G + gg];
-                const float now = d.cur[k * G + gg][ll];
-                if (gg == g && ll == l) t[ll] = static_cast<float>(k < taps.size() ? taps[k] : 0.0);
-                d.diff[k * G + gg][ll] = d.ramp_len ? static_cast<float>((now - t[ll]) / len) : 0.0f;
-                if (!d.ramp_len) d.cur[k * G + gg][ll] = t[ll];
-            }
+        const float t = static_cast<float>(k < taps.size() ? taps[k] : 0.0);
+        d.target[k * G + g][l] = t;
+        if (d.ramp_len) {
+            d.step[k * G + g][l] = ramp_step(d.cur[k * G + g][l], t, static_cast<double>(d.ramp_len));
+        } else {
+            d.step[k * G + g][l] = 0.0f;
+            d.cur[k * G + g][l] = t;
+        }
     }
-    d.ramp_left = d.ramp_len;
+    d.left[g][l] = static_cast<float>(d.ramp_len);
+}
+
+void WarpedFirBank::set_taps_now(int channel, std::span<const double> taps)
+{
+    Impl& d = *impl_;
+    if (channel < 0 || channel >= channels_) throw std::invalid_argument("no such channel");
+    check_taps(taps, d.taps);
+    const std::size_t G = static_cast<std::size_t>(d.groups);
+    const std::size_t g = static_cast<std::size_t>(channel) / 4, l = static_cast<std::size_t>(channel) % 4;
+    for (std::size_t k = 0; k < d.taps; ++k) {
+        const float t = static_cast<float>(k < taps.size() ? taps[k] : 0.0);
+        d.target[k * G + g][l] = d.cur[k * G + g][l] = t;
+        d.step[k * G + g][l] = 0.0f;
+    }
+    d.left[g][l] = 0.0f;
+}
+
+bool WarpedFirBank::ramping() const
+{
+    for (const v4sf& v : impl_->left)
+        for (int l = 0; l < 4; ++l)
+            if (v[l] > 0) return true;
+    return false;
 }
 
 std::size_t WarpedFirBank::process(const float* const* in, float* const* out, std::size_t n) noexcept
@@ -263,13 +314,16 @@ std::size_t WarpedFirBank::process(const float* const* in, float* const* out, st
     const std::size_t C = static_cast<std::size_t>(channels_);
     const float lam = d.lambda;
     const v4sf lamv = {lam, lam, lam, lam};
+    const v4sf zero = {0, 0, 0, 0};
     std::size_t bad = 0, done = 0;
     v4sf* a = d.a.data();
     v4sf* y = d.y.data();
     v4sf* z = d.z.data();
+    v4sf* pos = d.pos.data();
     while (done < n) {
-        std::size_t m = std::min(n - done, kBankChunk);
-        if (d.ramp_left > 0) m = std::min(m, d.ramp_left);
+        const std::size_t m = std::min(n - done, kBankChunk);
+        // Every input of the chunk is read before any output is written (Pd may hand a
+        // channel's output the memory of another's input).
         for (std::size_t i = 0; i < m; ++i)
             for (std::size_t c = 0; c < G * 4; ++c) {
                 float x = c < C ? in[c][done + i] : 0.0f;
@@ -279,56 +333,28 @@ std::size_t WarpedFirBank::process(const float* const* in, float* const* out, st
                 }
                 a[i * G + c / 4][c % 4] = x;
             }
-        const bool ramp = d.ramp_left > 0;
-        const float left = static_cast<float>(d.ramp_left);
-        // Stage 0 is the input itself; each later stage runs its recursion and adds its
-        // tap's share to the output in the same pass (the same sums, in the same order,
-        // as stage-by-stage).
         for (std::size_t g = 0; g < G; ++g) {
-            const v4sf t = d.target[g], df = d.diff[g], c = d.cur[g];
-            for (std::size_t i = 0; i < m; ++i)
-                y[i * G + g] = (ramp ? t + df * (left - static_cast<float>(i + 1)) : c) * a[i * G + g];
-        }
-        std::size_t k0 = 1;
-        if (!ramp)
-            for (; k0 + kFused - 1 < K; k0 += kFused)
-                for (std::size_t g = 0; g < G; ++g) fused_stages<kFused, v4sf, v4sf>(k0, K, m, lamv, a, y, z, d.cur.data(), G, g);
-        for (std::size_t k = k0; k < K; ++k) {
-            for (std::size_t g = 0; g < G; ++g) {
-                v4sf prev_in = z[(k - 1) * G + g];
-                v4sf prev = z[k * G + g];
-                const v4sf t = d.target[k * G + g], df = d.diff[k * G + g], c = d.cur[k * G + g];
-                if (ramp) {
-                    for (std::size_t i = 0; i < m; ++i) {
-                        v4sf& ai = a[i * G + g];
-                        const v4sf v = prev_in + lam * (prev - ai);
-                        prev_in = ai;
-                        ai = v;
-                        prev = v;
-                        y[i * G + g] += (t + df * (left - static_cast<float>(i + 1))) * v;
-                    }
-                } else {
-                    for (std::size_t i = 0; i < m; ++i) {
-                        v4sf& ai = a[i * G + g];
-                        const v4sf v = prev_in + lam * (prev - ai);
-                        prev_in = ai;
-                        ai = v;
-                        prev = v;
-                        y[i * G + g] += c * v;
-                    }
+            const v4sf L = d.left[g];
+            const bool ramp = L[0] > 0 || L[1] > 0 || L[2] > 0 || L[3] > 0;
+            if (ramp) {
+                for (std::size_t i = 0; i < m; ++i) {
+                    const v4sf p = L - static_cast<float>(i + 1);
+                    pos[i * G + g] = p > zero ? p : zero;
                 }
-                z[(k - 1) * G + g] = prev_in;
-                if (k == K - 1) z[k * G + g] = prev;
+                for (std::size_t i = 0; i < m; ++i) y[i * G + g] = (d.target[g] + d.step[g] * pos[i * G + g]) * a[i * G + g];
+            } else {
+                for (std::size_t i = 0; i < m; ++i) y[i * G + g] = d.cur[g] * a[i * G + g];
+            }
+            run_stages<v4sf, v4sf>(K, m, lamv, a, y, z, d.cur.data(), d.target.data(), d.step.data(), pos, ramp, G, g);
+            if (ramp) {
+                const v4sf next = L - static_cast<float>(m);
+                d.left[g] = next > zero ? next : zero;
+                const v4sf left = d.left[g];
+                for (std::size_t k = 0; k < K; ++k) d.cur[k * G + g] = d.target[k * G + g] + d.step[k * G + g] * left;
             }
         }
-        if (K == 1)
-            for (std::size_t g = 0; g < G; ++g) z[g] = a[(m - 1) * G + g];
         for (std::size_t c = 0; c < C; ++c)
             for (std::size_t i = 0; i < m; ++i) out[c][done + i] = y[i * G + c / 4][c % 4];
-        if (ramp) {
-            d.ramp_left -= m;
-            for (std::size_t k = 0; k < K * G; ++k) d.cur[k] = d.target[k] + d.diff[k] * static_cast<float>(d.ramp_left);
-        }
         done += m;
     }
     return bad;

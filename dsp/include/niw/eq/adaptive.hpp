@@ -5,8 +5,16 @@
 // interpolated preset.
 //
 // Interpolation is in the log-gain (dB) domain, so that halfway between +6 dB and -6 dB
-// is 0 dB. Loads: piecewise linear between the two nearest measured loads, held at the
-// ends. Users: inverse-distance weighting (Shepard, power 2) over every preset, distances
+// is 0 dB. Loads: between the two nearest measured loads, held at the ends; a load moves
+// the tile's modes in frequency (niw/sim/tile.hpp), so the two rows are not mixed band by
+// band (which would fade one notch out and the other in, leaving neither where the mode
+// is) but morphed: at table time each row's gain curve (in dB over the band index,
+// upsampled) is aligned to the next row's by dynamic time warping, which pairs each
+// feature (a mode's notch, a shoulder) with its moved self; at a load a fraction t of the
+// way between the rows, every pair sits at (1 - t) of the way along its own position and
+// carries (1 - t) of its own level plus t of its partner's (displacement interpolation).
+// With identical rows it is plain interpolation; with a mode that only changes level it
+// is the dB mix. Users: inverse-distance weighting (Shepard, power 2) over every preset, distances
 // taken in parameters normalised by each parameter's range over the table (so kilograms
 // and square metres weigh alike); a user who matches a preset exactly gets that preset.
 #pragma once
@@ -30,10 +38,24 @@ public:
     std::size_t size() const { return loads_.size(); }
     std::span<const double> loads() const { return loads_; }
 
+    // How a load between rows is made: `aligned` (above; the default) or `per_band` (the
+    // dB mix band by band, as before the alignment).
+    enum class Blend { aligned, per_band };
+    void set_blend(Blend b) { blend_ = b; }
+    Blend blend() const { return blend_; }
+
 private:
+    // The alignment of row i with row i + 1: pairs of positions (fine index units, kUp
+    // per band) along the warping path, both ascending.
+    struct Path {
+        std::vector<double> a, b;
+    };
+    void align(std::size_t i);
     std::size_t bands_ = 0;
+    Blend blend_ = Blend::aligned;
     std::vector<double> loads_;           // ascending
     std::vector<std::vector<double>> db_; // per load, per band
+    std::vector<Path> paths_;             // per adjacent pair of loads
 };
 
 class PresetTable {

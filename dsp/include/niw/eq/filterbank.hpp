@@ -20,6 +20,7 @@
 #include <complex>
 #include <cstddef>
 #include <functional>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -102,6 +103,45 @@ private:
     FbeConfig config_;
     std::vector<double> gains_, taps_;
     WarpedFir fir_;
+};
+
+// Many channels (the floor's tiles) of one bank structure, each with its own gains, run
+// in lockstep four channels per SSE vector (WarpedFirBank). Channel c gives the samples a
+// FilterBankEqualiser with the same gains gives, ramps included.
+class FilterBankEqualiserBank {
+public:
+    // Unity gains on every channel. Throws std::invalid_argument (validate()'s reason, or
+    // channels out of 1..kMaxChannels).
+    FilterBankEqualiserBank(double rate_hz, const FbeConfig& config, int channels, double ramp_s = 0.02);
+    static constexpr int kMaxChannels = 256;
+
+    // As FilterBankEqualiser::configure, for every channel.
+    void configure(const FbeConfig& config);
+    // One channel's new gains (bands() of them, linear), ramped. Throws
+    // std::invalid_argument and keeps that channel's gains and filter when refused.
+    void set_gains(int channel, std::span<const double> gains);
+
+    // in[c], out[c]: n samples of channel c. Returns the non-finite input samples taken as 0.
+    std::size_t process(const float* const* in, float* const* out, std::size_t n) noexcept
+    {
+        return bank_->process(in, out, n);
+    }
+    void reset() { bank_->reset(); }
+
+    int channels() const { return channels_; }
+    const FbeConfig& config() const { return config_; }
+    int bands() const { return config_.bands; }
+    double rate_hz() const { return rate_hz_; }
+    std::span<const double> gains(int channel) const { return gains_[static_cast<std::size_t>(channel)]; }
+    std::size_t tap_count() const { return fbe_tap_count(config_); }
+    bool ramping() const { return bank_->ramping(); }
+
+private:
+    double rate_hz_, ramp_s_;
+    FbeConfig config_;
+    int channels_;
+    std::vector<std::vector<double>> gains_;
+    std::unique_ptr<WarpedFirBank> bank_;
 };
 
 }  // namespace niw::eq

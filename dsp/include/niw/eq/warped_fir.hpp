@@ -44,10 +44,12 @@ private:
     std::size_t ramp_len_;
     std::size_t ramp_left_ = 0;
     std::vector<double> target_;   // where the taps go
-    std::vector<double> diff_;     // start - target of the ramp in progress
+    std::vector<float> tgf_;       // the same in float, as the filter runs them
+    std::vector<float> step_;      // the ramp in progress: per sample, towards the target
     std::vector<float> cur_;       // the taps in use now
     std::vector<float> z_;         // s_k[n-1] for each point of the chain
     std::vector<float> a_, y_;     // one chunk of a chain point and of the output
+    std::vector<float> pos_;       // one chunk of ramp positions (samples left after each)
 };
 
 // C channels of warped FIRs with one lambda, each channel with its own taps.
@@ -58,10 +60,15 @@ public:
     WarpedFirBank(const WarpedFirBank&) = delete;
     WarpedFirBank& operator=(const WarpedFirBank&) = delete;
 
-    // A channel's new taps, ramped (every channel's ramp restarts from where it is; a
-    // channel whose taps did not change stays put). Throws std::invalid_argument.
+    // A channel's new taps, ramped from where that channel's taps are (each channel has
+    // its own ramp; the others carry on with theirs). A channel runs the arithmetic of a
+    // WarpedFir with the same taps, so its samples are that filter's, to the bit. Throws
+    // std::invalid_argument.
     void set_taps(int channel, std::span<const double> taps);
+    // A channel's taps at once, no ramp.
+    void set_taps_now(int channel, std::span<const double> taps);
     void reset();
+    bool ramping() const;
     // in[c], out[c]: n samples of channel c (in[c] == out[c] allowed). Returns the
     // non-finite input samples taken as 0.
     std::size_t process(const float* const* in, float* const* out, std::size_t n) noexcept;

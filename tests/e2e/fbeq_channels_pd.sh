@@ -1,0 +1,134 @@
+#!/usr/bin/env bash
+# [niw/fbeq~ -channels 36 64 band 1] in the real pd (pd -batch at 48 kHz, 64-sample
+# blocks) beside 36 single-channel [niw/fbeq~ 64 band 1], the same input (a different
+# noise per channel) into both and the same messages:
+#   - each channel of the one object gives its single object's output to 1e-6, through
+#     the load table (`load L1 .. L36`, a different load per channel, then loads that move
+#     while gains ramp), a per-channel `channel C gains ...` and `channel C load N`, gains
+#     for all (`gains ...`) and a change of structure (`lowdelay 0`);
+#   - the load table is read once and reported in one line; status gives the per-channel
+#     figures as lists;
+#   - bad input (a channel out of range, a load list of the wrong length, a per-channel
+#     structure message, -channels out of range at creation): one error line each, the
+#     outputs unchanged.
+set -u
+. "$(dirname "$0")/lib/common.sh"
+trap '[ -n "${KEEP:-}" ] || rm -rf "$work"' EXIT
+py=/usr/bin/python3
+cp "$top/patches/tables/tile-loads.csv" "$work/"
+
+NIW_TOP=$top "$py" - "$work" <<'EOF2' || fails=$((fails + 1))
+import os, re, subprocess, sys
+import numpy as np
+import pdrun
+from pdpatch import Canvas
+from checks import check, done
+
+work = sys.argv[1]
+rate, C, seconds = 48000, 36, 0.6
+n = int(seconds * rate)
+rng = np.random.default_rng(7)
+for c in range(C):
+    pdrun.save(work, f"in{c}.wav", 0.2 * rng.standard_normal(n))
+
+m = Canvas("#N canvas 0 50 1200 800 10;")
+lb = m.obj(10, 10, "loadbang")
+tb = m.obj(10, 30, "t b b b")
+sf = m.obj(200, 70, "soundfiler")
+m.wire(lb, 0, tb)
+m.wire(tb, 0, m.msg(10, 50, "\\; start bang \\; pd dsp 1"))
+rs = m.obj(10, 90, "r start")
+multi = m.obj(10, 400, "niw/fbeq~ -channels 36 64 band 1")
+rm = m.obj(10, 370, "r multi")
+m.wire(rm, 0, multi)
+pm = m.obj(600, 430, "print multi")
+m.wire(multi, C, pm)
+for c in range(C):
+    m.obj(400, 10 + 12 * c, f"array define in{c} {n}")
+    m.obj(600, 10 + 12 * c, f"array define m{c} {n}")
+    m.obj(800, 10 + 12 * c, f"array define s{c} {n}")
+    rd = m.msg(200, 50, f"read {work}/in{c}.wav in{c}")
+    m.wire(tb, 2, rd)
+    m.wire(rd, 0, sf)
+    play = m.obj(10 + 30 * c, 120 + 5 * c, f"tabplay~ in{c}")
+    m.wire(rs, 0, play)
+    single = m.obj(10 + 30 * c, 500 + 5 * c, "niw/fbeq~ 64 band 1")
+    rsg = m.obj(10 + 30 * c, 480 + 5 * c, f"r single{c}")
+    m.wire(rsg, 0, single)
+    m.wire(play, 0, multi, c)
+    m.wire(play, 0, single, 0)
+    wm = m.obj(10 + 30 * c, 600 + 5 * c, f"tabwrite~ m{c}")
+    ws = m.obj(10 + 30 * c, 700 + 5 * c, f"tabwrite~ s{c}")
+    m.wire(multi, c, wm)
+    m.wire(single, 0, ws)
+    m.wire(rs, 0, wm)
+    m.wire(rs, 0, ws)
+
+loads0 = [float(v) for v in rng.uniform(0, 1000, C).round(1)]
+loads1 = [float(v) for v in rng.uniform(0, 1000, C).round(1)]
+g5 = " ".join(f"{v:.2f}" for v in rng.uniform(-6, 6, 64))
+gall = " ".join(f"{v:.2f}" for v in rng.uniform(-3, 3, 64))
+events = [(-1, "multi table tile-loads.csv"), (-1, "multi load " + " ".join(map(str, loads0)))]
+for c in range(C):
+    events += [(-1, f"single{c} table tile-loads.csv"), (-1, f"single{c} load {loads0[c]}")]
+# while ramping: new loads every 5 ms for 50 ms (ramps restart mid-ramp)
+for j in range(10):
+    lj = [a + (b - a) * (j + 1) / 10 for a, b in zip(loads0, loads1)]
+    events.append((100 + 5 * j, "multi load " + " ".join(f"{v:.3f}" for v in lj)))
+    events += [(100 + 5 * j, f"single{c} load {lj[c]:.3f}") for c in range(C)]
+events += [(200, f"multi channel 5 gains {g5}"), (200, f"single4 gains {g5}"),
+           (230, "multi channel 9 load 1234"), (230, "single8 load 1234"),
+           (260, "multi channel 0 gains 1"), (260, "multi channel 37 load 3"), (260, "multi load 1 2 3"),
+           (260, "multi channel 2 bands 32"), (260, "multi status"),
+           (300, f"multi gains {gall}")] + [(300, f"single{c} gains {gall}") for c in range(C)]
+events += [(400, "multi lowdelay 0")] + [(400, f"single{c} lowdelay 0") for c in range(C)]
+rs2 = m.obj(10, 800, "r start")
+for j, (ms, text) in enumerate(events):
+    recv, _, msg = text.partition(" ")
+    box = m.msg(1000, 10 + 3 * j, f"\\; {recv} {msg}")
+    if ms < 0:
+        m.wire(tb, 1, box)
+    else:
+        d = m.obj(1000, 10 + 3 * j, f"delay {ms}")
+        m.wire(rs2, 0, d)
+        m.wire(d, 0, box)
+end = m.obj(10, 900, f"delay {1000.0 * seconds + 20}")
+m.wire(rs2, 0, end)
+writes = [f"w write -wave -bytes 4 {work}/{a}{c}.wav {a}{c}" for c in range(C) for a in "ms"]
+m.wire(end, 0, m.msg(10, 930, "\\; " + " \\; ".join(writes + ["pd quit 0"])))
+m.wire(m.obj(300, 960, "r w"), 0, m.obj(300, 990, "soundfiler"))
+# creation errors
+m.obj(700, 900, "niw/fbeq~ -channels 0 64 band 1")
+m.obj(700, 930, "niw/fbeq~ -channels 200")
+with open(f"{work}/channels.pd", "w") as f:
+    f.write(m.render())
+p = subprocess.run(["pd", "-nogui", "-batch", "-nosound", "-noprefs", "-stderr", "-r", str(rate), "-path",
+                    os.path.join(os.environ["NIW_TOP"], "build", "pd"), "-open", f"{work}/channels.pd"],
+                   capture_output=True, text=True, timeout=300, cwd=work)
+con = p.stdout + p.stderr
+check(f"pd ran the patch (rc {p.returncode})", p.returncode == 0)
+ys = {}
+for a in "ms":
+    ys[a] = np.array([pdrun.read_float_wav(f"{work}/{a}{c}.wav")[0] for c in range(C)])
+worst = np.max(np.abs(ys["m"] - ys["s"]))
+check(f"every channel equals its single object to 1e-6 (largest difference {worst:.2e})", worst <= 1e-6)
+check("the output is not silent", np.min(np.max(np.abs(ys["m"]), axis=1)) > 0.05)
+table_lines = [l for l in con.splitlines() if "tile-loads.csv:" in l]
+check(f"the table was read and reported once ({len(table_lines) - C} line(s) from the multichannel object)",
+      sum(1 for l in table_lines) == C + 1)
+for what, pat in [("channel 0", r"channel '0 gains 1': expects C MESSAGE"), ("channel 37", r"channel '37 load 3'"),
+                  ("a load list of 3", r"load '1 2 3': newtons, one for every channel or 36"),
+                  ("a per-channel bands", r"channel 2 bands: only gains, load and preset are per channel"),
+                  ("-channels 0", r"-channels '0': a whole number 1..128"),
+                  ("-channels 200", r"-channels '200': a whole number 1..128")]:
+    check(f"bad input: {what} gives its line", re.search(pat, con) is not None)
+ups = re.search(r"multi: loadupdates((?: \d+){36})", con)
+check("status: loadupdates as a list of 36", ups is not None)
+if ups:
+    u = [int(v) for v in ups.group(1).split()]
+    check(f"every channel made new taps for its loads ({min(u)}..{max(u)})", min(u) >= 2)
+check("status: one gains line per channel", len(re.findall(r"multi: gains \d+ ", con)) == C)
+done()
+EOF2
+echo "fbeq_channels_pd: $fails failed"
+[ "$fails" -eq 0 ]
