@@ -62,8 +62,17 @@ for m in fir inverse fbe fbe-lowdelay; do
   check "--method $m prints its deviation" grep -q "^in-band deviation: +-" "$work/m_$m.txt"
   echo "  [$m] $(grep '^in-band deviation: ' "$work/m_$m.txt"); $(grep '^added delay' "$work/m_$m.txt")"
 done
-"$niw" eq design --ir "$work/ir500.wav" --method fbe --gains "$work/g.csv" --response "$work/r.csv" -o "$work/fg.wav" >/dev/null
-check "--gains writes one row per band" test "$(tail -n +2 "$work/g.csv" | wc -l)" -eq 64
+"$niw" eq design --ir "$work/ir500.wav" --method fbe --gains "$work/g.csv" --response "$work/r.csv" -o "$work/fg.wav" >"$work/fg.txt"
+bands=$(sed -n 's/^method: fbe (\([0-9]*\) bands.*/\1/p' "$work/fg.txt")
+check "--gains writes one row per band (the $bands chosen)" test "$(tail -n +2 "$work/g.csv" | wc -l)" -eq "${bands:-0}"
+check "the size chosen is said, with why" grep -q "^chose: .* bands, warp .*: the cheapest of [0-9]* tried that meets +-1.5 dB" "$work/fg.txt"
+"$niw" eq design --ir "$work/ir500.wav" --bands 64 --warp band --gains "$work/g64.csv" -o "$work/f64.wav" >"$work/f64.txt"
+check "--bands 64 --warp band: fixed options override (64 bands, warp 0.9665)" \
+  grep -q "^method: fbe-lowdelay (64 bands, warp 0.9665, 65 taps)" "$work/f64.txt"
+"$niw" eq design --ir "$work/ir500.wav" --target 0.5 -o "$work/f05.wav" >"$work/f05.txt"
+check "--target 0.5 tries larger banks than the default target" \
+  test "$(sed -n 's/^method: fbe-lowdelay (\([0-9]*\) bands.*/\1/p' "$work/f05.txt")" -gt "$(sed -n 's/^method: fbe-lowdelay (\([0-9]*\) bands.*/\1/p' "$work/d500.txt")"
+echo "  [target 0.5] $(grep '^chose' "$work/f05.txt")"
 check "--gains header" sh -c "head -1 '$work/g.csv' | grep -qx 'band,centre_hz,gain'"
 check "--response header" sh -c "head -1 '$work/r.csv' | grep -qx 'f_hz,tile_db,compensation_db,corrected_db'"
 "$niw" eq design --ir "$work/ir500.wav" --warp bark -o "$work/fb.wav" >"$work/bark.txt"

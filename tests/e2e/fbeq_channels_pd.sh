@@ -126,7 +126,9 @@ ups = re.search(r"multi: loadupdates((?: \d+){36})", con)
 check("status: loadupdates as a list of 36", ups is not None)
 if ups:
     u = [int(v) for v in ups.group(1).split()]
-    check(f"every channel made new taps for its loads ({min(u)}..{max(u)})", min(u) >= 2)
+    moved = [c for c in range(C) if abs(loads1[c] - loads0[c]) > 50]
+    check(f"every channel whose load moved by over 50 N made new taps as it moved ({len(moved)} channels, "
+          f"{min(u[c] for c in moved)}..{max(u[c] for c in moved)} updates)", min(u[c] for c in moved) >= 3)
 check("status: one gains line per channel", len(re.findall(r"multi: gains \d+ ", con)) == C)
 done()
 EOF2

@@ -28,7 +28,7 @@ trap '[ -n "${KEEP:-}" ] || rm -rf "$work"' EXIT
 py=/usr/bin/python3
 
 "$niw" sim tile --load 500 -o "$work/tile500.wav" >/dev/null 2>&1
-"$niw" eq design --ir "$work/tile500.wav" --gains "$work/gains500.csv" -o "$work/filter500.wav" >"$work/design.txt" 2>&1
+"$niw" eq design --ir "$work/tile500.wav" --bands 64 --warp band --gains "$work/gains500.csv" -o "$work/filter500.wav" >"$work/design.txt" 2>&1
 check "niw eq design (fbe-lowdelay, 64 bands) wrote the gains and the filter" test -s "$work/gains500.csv" -a -s "$work/filter500.wav"
 
 NIW_TOP=$top "$py" - "$work" <<'EOF' || fails=$((fails + 1))
