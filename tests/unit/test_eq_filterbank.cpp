@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <random>
+#include <tuple>
 #include <vector>
 
 #include "alloc_count.hpp"
@@ -246,5 +247,58 @@ TEST(EqWarpedFirBank, ThirtySixChannelsEqualThirtySixSingleFilters)
         auto& m = mono[static_cast<std::size_t>(ch)];
         m.process(in[static_cast<std::size_t>(ch)].data(), ref[static_cast<std::size_t>(ch)].data(), 1000);
         ASSERT_EQ(out[static_cast<std::size_t>(ch)], ref[static_cast<std::size_t>(ch)]) << "channel " << ch;
+    }
+}
+
+// Each channel ramps on its own (taps sent at different times, mid-ramp too), through the
+// same four-stage pass as steady taps: every channel equals its single filter to the bit,
+// whatever the block sizes; and the multichannel equaliser equals single equalisers.
+TEST(EqWarpedFirBank, StaggeredRampsEqualSingleFiltersToTheBit)
+{
+    const int C = 9;
+    const std::size_t N = 3000;
+    for (bool low_delay : {false, true}) {
+        FbeConfig c = config(low_delay);
+        FilterBankEqualiserBank bank(48000.0, c, C);
+        std::vector<FilterBankEqualiser> mono;
+        std::vector<std::vector<float>> in, out(C, std::vector<float>(N)), ref(C, std::vector<float>(N));
+        for (int ch = 0; ch < C; ++ch) {
+            mono.emplace_back(48000.0, c);
+            in.push_back(noise(N, 300 + static_cast<unsigned>(ch)));
+        }
+        // (channel, sample at which its new gains arrive, tilt)
+        const std::vector<std::tuple<int, std::size_t, double>> events = {
+            {0, 0, 0.3}, {3, 100, -0.2}, {3, 400, 0.5}, {8, 401, 0.1}, {5, 999, -0.4}, {0, 1200, 0.0}, {7, 1201, 0.25}};
+        const std::vector<std::size_t> blocks = {1, 63, 64, 100, 7, 200, 1000, 1565};
+        std::size_t at = 0, b = 0, e = 0;
+        while (at < N) {
+            while (e < events.size() && std::get<1>(events[e]) == at) {
+                bank.set_gains(std::get<0>(events[e]), tilted_gains(c.bands, std::get<2>(events[e])));
+                ++e;
+            }
+            const std::size_t next = e < events.size() ? std::get<1>(events[e]) : N;
+            const std::size_t n = std::min(blocks[b++ % blocks.size()], next - at);
+            std::vector<const float*> ip;
+            std::vector<float*> op;
+            for (int ch = 0; ch < C; ++ch) {
+                ip.push_back(in[static_cast<std::size_t>(ch)].data() + at);
+                op.push_back(out[static_cast<std::size_t>(ch)].data() + at);
+            }
+            bank.process(ip.data(), op.data(), n);
+            at += n;
+        }
+        for (int ch = 0; ch < C; ++ch) {
+            auto& m = mono[static_cast<std::size_t>(ch)];
+            std::size_t pos = 0;
+            for (const auto& [c2, when, tilt] : events) {
+                if (c2 != ch) continue;
+                m.process(in[static_cast<std::size_t>(ch)].data() + pos, ref[static_cast<std::size_t>(ch)].data() + pos, when - pos);
+                m.set_gains(tilted_gains(c.bands, tilt));
+                pos = when;
+            }
+            m.process(in[static_cast<std::size_t>(ch)].data() + pos, ref[static_cast<std::size_t>(ch)].data() + pos, N - pos);
+            ASSERT_EQ(out[static_cast<std::size_t>(ch)], ref[static_cast<std::size_t>(ch)])
+                << "channel " << ch << (low_delay ? " (low delay)" : "");
+        }
     }
 }
