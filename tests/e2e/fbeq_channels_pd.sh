@@ -8,6 +8,9 @@
 #     for all (`gains ...`) and a change of structure (`lowdelay 0`);
 #   - the load table is read once and reported in one line; status gives the per-channel
 #     figures as lists;
+#   - `design IR.wav` on [niw/fbeq~] (no arguments: the size chosen) picks what
+#     `niw eq design` picks for that IR and flattens the tile as well; on
+#     [niw/fbeq~ 64 band 1] the given bands and warp stay;
 #   - bad input (a channel out of range, a load list of the wrong length, a per-channel
 #     structure message, -channels out of range at creation): one error line each, the
 #     outputs unchanged.
@@ -16,6 +19,8 @@ set -u
 trap '[ -n "${KEEP:-}" ] || rm -rf "$work"' EXIT
 py=/usr/bin/python3
 cp "$top/patches/tables/tile-loads.csv" "$work/"
+"$niw" sim tile --load 500 -o "$work/tile500.wav"
+"$niw" eq design --ir "$work/tile500.wav" -o "$work/f500.wav" > "$work/design.txt"
 
 NIW_TOP=$top "$py" - "$work" <<'EOF2' || fails=$((fails + 1))
 import os, re, subprocess, sys
@@ -118,7 +123,7 @@ check(f"the table was read and reported once ({len(table_lines) - C} line(s) fro
       sum(1 for l in table_lines) == C + 1)
 for what, pat in [("channel 0", r"channel '0 gains 1': expects C MESSAGE"), ("channel 37", r"channel '37 load 3'"),
                   ("a load list of 3", r"load '1 2 3': newtons, one for every channel or 36"),
-                  ("a per-channel bands", r"channel 2 bands: only gains, load and preset are per channel"),
+                  ("a per-channel bands", r"channel 2 bands: only gains, load, preset and design are per channel"),
                   ("-channels 0", r"-channels '0': a whole number 1..128"),
                   ("-channels 200", r"-channels '200': a whole number 1..128")]:
     check(f"bad input: {what} gives its line", re.search(pat, con) is not None)
@@ -130,6 +135,33 @@ if ups:
     check(f"every channel whose load moved by over 50 N made new taps as it moved ({len(moved)} channels, "
           f"{min(u[c] for c in moved)}..{max(u[c] for c in moved)} updates)", min(u[c] for c in moved) >= 3)
 check("status: one gains line per channel", len(re.findall(r"multi: gains \d+ ", con)) == C)
+
+# ---- design IR.wav
+cli = open(f"{work}/design.txt").read()
+want = re.search(r"^method: fbe-lowdelay \((\d+) bands, warp ([0-9.]+)", cli, re.M)
+imp = pdrun.save(work, "imp.wav", pdrun.impulses([100], 0.6, rate))  # after the 20 ms ramp
+r = pdrun.run(work, [{"name": "auto", "input": imp, "objects": ["niw/fbeq~"]},
+                     {"name": "fixed", "input": imp, "objects": ["niw/fbeq~ 64 band 1"]}],
+              events=[(-1, "auto lowdelay 1"), (-1, "auto design tile500.wav"), (-1, "fixed design tile500.wav"),
+                      (-1, "auto status"), (-1, "fixed status"), (-1, "fixed design nothing.wav")], seconds=0.6, tag="design")
+con = r["console"]
+got = re.search(r"auto: bands (\d+)", con)
+check(f"design on [niw/fbeq~]: the bands niw eq design chose ({want.group(1) if want else '?'}; "
+      f"the object: {got.group(1) if got else '?'})", want is not None and got is not None and got.group(1) == want.group(1))
+check("design says what it chose and why", re.search(r"design tile500.wav: chose \d+ bands, warp [0-9.]+, low-delay order \d+: the cheapest", con) is not None)
+check("design on [niw/fbeq~ 64 band 1]: its 64 bands stay", "fixed: bands 64" in con)
+check("design with a missing file: one line", re.search(r"design nothing.wav: no such file", con) is not None)
+tile, _ = pdrun.read_float_wav(f"{work}/tile500.wav")
+def response(x, f):
+    n = 1 << 17
+    X = np.fft.rfft(x, n)
+    return np.interp(f, np.arange(n // 2 + 1) * rate / n, np.abs(X))
+fb = np.geomspace(20, 800, 200)
+for name in ("auto", "fixed"):
+    y = r[name][int(0.1 * rate):]
+    corr = 20 * np.log10(response(tile, fb) * response(y, fb))
+    dev = (corr.max() - corr.min()) / 2
+    check(f"{name}: the designed gains flatten the tile at 500 N within +-1.5 dB over 20-800 Hz (+-{dev:.2f} dB)", dev <= 1.5)
 done()
 EOF2
 echo "fbeq_channels_pd: $fails failed"
