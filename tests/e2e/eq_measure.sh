@@ -68,13 +68,19 @@ for name, tol in (("clean", 0.15), ("driven", 0.3)):
 sys.exit(1 if bad else 0)
 PYEOF
 
-# the measured response designs as good a compensation as the true one
-"$niw" eq design --ir "$work/tile.wav" -o "$work/comp-true.wav" > "$work/design-true.txt"
-"$niw" eq design --ir "$work/ir-clean.wav" -o "$work/comp-measured.wav" > "$work/design-measured.txt"
+# the measured response designs as good a compensation as the true one: with the bank
+# fixed (64 bands, warp band: the figures stay comparable from one version to the next)
+# and with the size chosen for each response (the defaults)
 dev() { sed -n 's/^in-band deviation: +-\([0-9.]*\) dB.*/\1/p' "$1"; }
-check "niw eq design from the measured response flattens the tile: +-$(dev "$work/design-measured.txt") dB (from the true response +-$(dev "$work/design-true.txt") dB)" \
-  "$py" -c "import sys; a, b = float(sys.argv[1]), float(sys.argv[2]); sys.exit(0 if a <= 1.5 and abs(a - b) < 0.2 else 1)" \
-  "$(dev "$work/design-measured.txt")" "$(dev "$work/design-true.txt")"
+for how in "--bands 64 --warp band" ""; do
+  # shellcheck disable=SC2086
+  "$niw" eq design --ir "$work/tile.wav" $how -o "$work/comp-true.wav" > "$work/design-true.txt"
+  # shellcheck disable=SC2086
+  "$niw" eq design --ir "$work/ir-clean.wav" $how -o "$work/comp-measured.wav" > "$work/design-measured.txt"
+  check "niw eq design ${how:-(defaults)} from the measured response flattens the tile: +-$(dev "$work/design-measured.txt") dB (from the true response +-$(dev "$work/design-true.txt") dB)" \
+    "$py" -c "import sys; a, b = float(sys.argv[1]), float(sys.argv[2]); sys.exit(0 if a <= 1.5 and abs(a - b) < 0.2 else 1)" \
+    "$(dev "$work/design-measured.txt")" "$(dev "$work/design-true.txt")"
+done
 
 # bad input: one line on stderr, a non-zero exit, nothing written
 "$py" -c "
