@@ -10,7 +10,8 @@
 #     figures as lists;
 #   - `design IR.wav` on [niw/fbeq~] (no arguments: the size chosen) picks what
 #     `niw eq design` picks for that IR and flattens the tile as well; on
-#     [niw/fbeq~ 64 band 1] the given bands and warp stay;
+#     [niw/fbeq~ 64 band 1] the given bands and warp stay; with DSP running (real-time
+#     pd) the design runs on a worker thread and takes over when done, audio going on;
 #   - bad input (a channel out of range, a load list of the wrong length, a per-channel
 #     structure message, -channels out of range at creation): one error line each, the
 #     outputs unchanged.
@@ -162,6 +163,39 @@ for name in ("auto", "fixed"):
     corr = 20 * np.log10(response(tile, fb) * response(y, fb))
     dev = (corr.max() - corr.min()) / 2
     check(f"{name}: the designed gains flatten the tile at 500 N within +-1.5 dB over 20-800 Hz (+-{dev:.2f} dB)", dev <= 1.5)
+
+# with DSP on, in real time: the design on a worker thread, applied when done
+m = Canvas("#N canvas 0 50 600 400 10;")
+lb = m.obj(10, 10, "loadbang")
+m.wire(lb, 0, m.msg(10, 30, "\\; pd dsp 1"))
+d1 = m.obj(10, 60, "delay 200")
+m.wire(lb, 0, d1)
+m.wire(d1, 0, m.msg(10, 80, "\\; rt lowdelay 1 \\; rt design tile500.wav \\; rt design tile500.wav"))
+d2 = m.obj(200, 60, "delay 3000")
+m.wire(lb, 0, d2)
+m.wire(d2, 0, m.msg(200, 80, "\\; rt status \\; pd quit"))
+nz = m.obj(10, 120, "noise~")
+rt = m.obj(10, 150, "niw/fbeq~")
+m.wire(m.obj(100, 120, "r rt"), 0, rt)
+m.wire(nz, 0, rt)
+m.wire(rt, 1, m.obj(100, 180, "print rt"))
+env = m.obj(10, 180, "env~ 4096")
+m.wire(rt, 0, env)
+m.wire(env, 0, m.obj(10, 210, "print level"))
+with open(f"{work}/realtime.pd", "w") as f:
+    f.write(m.render())
+p = subprocess.run(["pd", "-nogui", "-nosound", "-noprefs", "-stderr", "-r", str(rate), "-path",
+                    os.path.join(os.environ["NIW_TOP"], "build", "pd"), "-open", f"{work}/realtime.pd"],
+                   capture_output=True, text=True, timeout=60, cwd=work)
+con = p.stdout + p.stderr
+levels = [float(v) for v in re.findall(r"level: ([0-9.]+)", con)]
+check("with DSP on: a second design while the first runs is refused with its line",
+      "design tile500.wav: the design of tile500.wav is still running" in con)
+got = re.search(r"rt: bands (\d+)", con)
+check(f"with DSP on: the design ran on its thread and took over (bands {got.group(1) if got else '?'}, "
+      f"niw eq design: {want.group(1) if want else '?'})", got is not None and want is not None and got.group(1) == want.group(1))
+check(f"with DSP on: the audio went on throughout ({len(levels)} level readings, none silent)",
+      len(levels) > 20 and min(levels) > 40)
 done()
 EOF2
 echo "fbeq_channels_pd: $fails failed"
