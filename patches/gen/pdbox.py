@@ -120,6 +120,7 @@ class Box:
 
     def __init__(self, kind, rect, index, text, canvas):
         self.kind, self.rect, self.index, self.text, self.canvas = kind, rect, index, text, canvas
+        self.rec = getattr(canvas, "last_rec", None)  # the record it comes from
 
     def __repr__(self):
         return f"{self.kind} {self.rect} [{self.text[:40]}]"
@@ -213,7 +214,7 @@ def parse(path_or_text, is_text=False):
     text = path_or_text if is_text else open(path_or_text, encoding="utf-8").read()
     top, cur = None, None
     pending_graph = None
-    for rec in split_records(text):
+    for rec_index, rec in enumerate(split_records(text)):
         if not rec:
             continue
         body, width_c = split_width(rec)
@@ -223,6 +224,7 @@ def parse(path_or_text, is_text=False):
         tag, kind = a[0], a[1]
         if tag == "#N" and kind == "canvas":
             c = Canvas(a[1:], cur)
+            c.rec = rec_index
             if cur is None:
                 top = c
             else:
@@ -231,6 +233,9 @@ def parse(path_or_text, is_text=False):
             continue
         if tag != "#X" or cur is None:
             continue
+        for_rec = cur if kind != "restore" else cur.parent
+        if for_rec is not None:
+            for_rec.last_rec = rec_index
         fw, fh = font_metrics(cur.font)
         if kind == "coords" and len(a) >= 9:
             cur.coords = [float(v) for v in a[2:9]]
@@ -290,6 +295,28 @@ def parse(path_or_text, is_text=False):
         if kind in ("array", "scalar"):
             continue
     return top
+
+
+def overlap(a, b):
+    """Whether rectangles a and b share some area (touching edges do not)."""
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
+
+
+def contains(outer, inner):
+    return outer[0] <= inner[0] and outer[1] <= inner[1] and inner[2] <= outer[2] and inner[3] <= outer[3]
+
+
+def allowed(a, b):
+    """Whether boxes a and b may overlap: canvases ([cnv]) with each other; a canvas under
+    what it wholly contains and is drawn before (a panel); an object and its own label."""
+    if a.kind == "cnv" and b.kind == "cnv":
+        return True
+    if a.index == b.index:
+        return True
+    for under, over in ((a, b), (b, a)):
+        if under.kind == "cnv" and contains(under.rect, over.rect) and under.index < over.index:
+            return True
+    return False
 
 
 def canvases(c):

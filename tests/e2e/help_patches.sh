@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every built object has help/NAME-help.pd, and every help patch and every patch in
 # patches/ opens headless in the real pd without "couldn't create" or any error.
-# -nosound keeps a patch that switches DSP on from reaching for a sound card.
+# -nosound keeps a patch that switches DSP on from reaching for a sound card. No patch
+# prints the same console line twice when it opens (36 identical lines tell nobody anything).
 set -u
 top=${NIW_TOP:-$(cd "$(dirname "$0")/../.." && pwd)}
 cd "$top" || exit 1
@@ -28,6 +29,12 @@ for p in help/*.pd patches/*.pd; do
           -path patches -open "$p" -send "pd quit" 2>&1)
   rc=$?
   problems=$(printf '%s\n' "$out" | grep -i -e "couldn't create" -e "error")
+  repeated=$(printf '%s\n' "$out" | grep -v '^$' | sort | uniq -d)
+  if [ -n "$repeated" ]; then
+    echo "FAIL $p prints a line more than once when it opens:"
+    printf '%s\n' "$repeated" | sed 's/^/    | /'
+    status=1
+  fi
   if [ $rc -ne 0 ] || [ -n "$problems" ]; then
     echo "FAIL $p (exit $rc)"
     printf '%s\n' "$out" | sed 's/^/    | /'

@@ -1,0 +1,106 @@
+# A Pd GUI plugin for tests/e2e/gui_patches.sh, loaded only when that test puts this
+# folder on the search path and sets NIW_GUI_LIST. It opens the patches listed there (one
+# "folder name" a line) in turn, waits until each window has finished drawing, saves a
+# screenshot of every window it opened (ImageMagick import), writes the canvas items'
+# boxes for the layout check, closes the patch and goes on; at the end it writes every
+# console line of level error and every Tcl error to NIW_GUI_OUT/console.txt and quits.
+if {![info exists ::env(NIW_GUI_LIST)]} { return }
+
+namespace eval ::niwshots {
+    variable queue {}
+    variable out $::env(NIW_GUI_OUT)
+    variable errors {}
+}
+
+# every error line the GUI posts, and every Tcl error it reports
+proc ::niwshots::onlog {command op} {
+    lassign $command proc object_id level message
+    if {$level <= 1} { lappend ::niwshots::errors "level $level: $message" }
+}
+trace add execution ::pdwindow::logpost enter ::niwshots::onlog
+proc bgerror {message} {
+    lappend ::niwshots::errors "(Tcl) background error: $message $::errorInfo"
+}
+
+proc ::niwshots::toplevels {} {
+    set found {}
+    foreach w [winfo children .] {
+        if {[string match {.x*} $w] && [winfo exists $w.c]} { lappend found $w }
+    }
+    return $found
+}
+
+proc ::niwshots::start {} {
+    variable queue
+    set f [open $::env(NIW_GUI_LIST)]
+    foreach line [split [read $f] "\n"] {
+        if {[string trim $line] ne ""} { lappend queue $line }
+    }
+    close $f
+    after 200 ::niwshots::next
+}
+
+proc ::niwshots::next {} {
+    variable queue
+    variable out
+    if {[llength $queue] == 0} {
+        set f [open [file join $out console.txt] w]
+        foreach e $::niwshots::errors { puts $f [string trim $e] }
+        close $f
+        pdsend "pd quit"
+        return
+    }
+    set item [lindex $queue 0]
+    set queue [lrange $queue 1 end]
+    lassign $item dir name
+    set before [toplevels]
+    pdsend "pd open [enquote_path $name] [enquote_path $dir]"
+    after 150 [list ::niwshots::wait $name $before -1 0]
+}
+
+# waits until the new windows exist and their item count has not changed for 150 ms
+proc ::niwshots::wait {name before lastcount tries} {
+    set new {}
+    foreach w [toplevels] { if {[lsearch -exact $before $w] < 0} { lappend new $w } }
+    set count 0
+    foreach w $new { incr count [llength [$w.c find all]] }
+    if {[llength $new] == 0 || $count != $lastcount} {
+        if {$tries < 60} {
+            after 150 [list ::niwshots::wait $name $before $count [expr {$tries + 1}]]
+            return
+        }
+        lappend ::niwshots::errors "level 1: $name: no window drew within 9 s"
+    }
+    update idletasks
+    after 100 [list ::niwshots::shoot $name $new]
+}
+
+proc ::niwshots::shoot {name windows} {
+    variable out
+    set base [file rootname $name]
+    set k 0
+    set dump [open [file join $out $base.items] w]
+    foreach w $windows {
+        set shot [file join $out $base.png]
+        if {$k > 0} { set shot [file join $out "$base-$k.png"] }
+        if {[catch {exec import -window [wm frame $w] $shot} err]} {
+            lappend ::niwshots::errors "level 1: $name: screenshot failed: $err"
+        }
+        puts $dump "window $k [wm title $w] [winfo width $w.c] [winfo height $w.c]"
+        foreach id [$w.c find all] {
+            set type [$w.c type $id]
+            set line "item $k $type [$w.c bbox $id] | [$w.c gettags $id]"
+            if {$type eq "text"} { append line " | [string map {"\n" "\\n"} [$w.c itemcget $id -text]]" }
+            puts $dump $line
+        }
+        incr k
+    }
+    close $dump
+    # close the patch's own window (that closes its open subpatches too)
+    set top [lindex $windows 0]
+    foreach w $windows { if {[string match "$name*" [wm title $w]]} { set top $w } }
+    if {$top ne ""} { pdsend "$top menuclose 1" }
+    after 100 ::niwshots::next
+}
+
+after 500 ::niwshots::start
