@@ -8,6 +8,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import pdtidy  # noqa: E402
 from pdpatch import Canvas, ports_settings, pressure_map_cells, pressure_map_driver, stream_status  # noqa: E402
 
 DOTS = 16                  # particles drawn per foot
@@ -280,4 +281,4 @@ m.text(MX, MY + SPAN + 5, "(0 \\, 0) at the bottom left \\, x to the right \\; a
 
 path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "aggregator.pd")
 with open(path, "w") as f:
-    f.write(m.render())
+    f.write(pdtidy.tidy(m.render()))

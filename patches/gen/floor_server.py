@@ -6,6 +6,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import pdtidy  # noqa: E402
 from pdpatch import Canvas, ports_settings, pressure_map_cells, pressure_map_driver, stream_status  # noqa: E402
 
 
@@ -272,4 +273,4 @@ m.text(MX, MY + 12 * C + 5, "(0 \\, 0) at the bottom left \\, x to the right \\;
 
 path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "floor-server.pd")
 with open(path, "w") as f:
-    f.write(m.render())
+    f.write(pdtidy.tidy(m.render()))

@@ -7,6 +7,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import pdtidy  # noqa: E402
 from pdpatch import Canvas, ports_settings  # noqa: E402
 
 MX, MY, W = 640, 350, 320   # the map window on the main canvas (pixels)
@@ -289,4 +290,4 @@ m.text(MX, MY + W + 8, "the map: squares of 1 m at zoom 1 (a checkerboard) \\, t
 
 path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "map-navigation.pd")
 with open(path, "w") as f:
-    f.write(m.render())
+    f.write(pdtidy.tidy(m.render()))

@@ -7,6 +7,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import pdtidy  # noqa: E402
 from pdpatch import Canvas, ports_settings  # noqa: E402
 
 LINES, COLS = 6, 4         # the seed's monitored area: 6 lines of tiles, 4 columns
@@ -179,4 +180,4 @@ for r in range(LINES):
 
 path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "pavement-alarm.pd")
 with open(path, "w") as f:
-    f.write(m.render())
+    f.write(pdtidy.tidy(m.render()))

@@ -5,6 +5,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import pdtidy  # noqa: E402
 from pdpatch import Canvas  # noqa: E402
 
 TEMPLATES = ["crouch.csv", "crouch-fast.csv", "crouch-slow.csv", "jump.csv"]
@@ -134,4 +135,4 @@ m.wire(po, 0, pr)
 
 path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "weight-gestures.pd")
 with open(path, "w") as f:
-    f.write(m.render())
+    f.write(pdtidy.tidy(m.render()))
