@@ -83,6 +83,8 @@ def display_text(words):
             buf = buf.rstrip(" ")
             buf += w[1] + ("\n" if w == "\\;" else " ")
             continue
+        if re.fullmatch(r"-?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?", w):
+            w = "%g" % float(w)  # Pd shows floats as %g: 1000000 is 1e+06, 0.50 is 0.5
         buf += w.replace("\\$", "$").replace("\\,", ",").replace("\\;", ";").replace("\\\\", "\\") + " "
     return buf.rstrip(" ")
 
