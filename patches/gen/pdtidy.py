@@ -105,16 +105,35 @@ def shift(u, dy):
 def settle(c, recs):
     us = sorted(units(c), key=lambda u: (top_of(u), min(b.rect[0] for b in u)))
     placed = []
-    for k, u in enumerate(us):
+    k = 0
+    while k < len(us):
+        # a row: the units that start at the same height move down together
+        row_end = k
+        while row_end < len(us) and abs(top_of(us[row_end]) - top_of(us[k])) < 1:
+            row_end += 1
+        row = us[k:row_end]
         for _ in range(200):
-            bottoms = [conflict(u, p) for p in placed]
+            bottoms = [conflict(u, p) for u in row for p in placed]
             bottoms = [b for b in bottoms if b is not None]
             if not bottoms:
                 break
-            dy = max(bottoms) + GAP - top_of(u)
+            dy = max(bottoms) + GAP - top_of(row[0])
             for rest in us[k:]:
                 shift(rest, dy)
-        placed.append(u)
+        # then within the row, left to right: one that overlaps a neighbour moves down
+        # with everything after it
+        for j in range(k, row_end):
+            u = us[j]
+            for _ in range(200):
+                bottoms = [conflict(u, p) for p in placed]
+                bottoms = [b for b in bottoms if b is not None]
+                if not bottoms:
+                    break
+                dy = max(bottoms) + GAP - top_of(u)
+                for rest in us[j:]:
+                    shift(rest, dy)
+            placed.append(u)
+        k = row_end
     moved = set()
     for u in us:
         for b in u:
