@@ -149,6 +149,9 @@ def fit(c, recs, min_w=0, min_h=0):
         return
     w = max(max(b.rect[2] for b in things) + MARGIN, min_w)
     h = max(max(b.rect[3] for b in things) + MARGIN, min_h)
+    # a smaller margin where the full one would take the window past 1280 x 800
+    w = 1280 if w > 1280 >= w - MARGIN + 8 else w
+    h = 800 if h > 800 >= h - MARGIN + 8 else h
     set_window(recs, c.rec, w, h)
 
 
