@@ -12,6 +12,7 @@ pkgs=(
   python3-numpy python3-scipy
   jackd2 jack-tools
   guitarix-common libzita-convolver-dev
+  puredata-gui xvfb x11-apps xdotool imagemagick
 )
 missing=()
 for p in "${pkgs[@]}"; do
