@@ -7,7 +7,8 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import pdtidy  # noqa: E402
-from pdpatch import Canvas, ports_settings, pressure_map_cells, pressure_map_driver, stream_status  # noqa: E402
+from pdpatch import (Canvas, demo_toggle, frame_demo, message_table, ports_settings,  # noqa: E402
+                     pressure_map_cells, pressure_map_driver, stream_status)  # noqa: E402
 
 
 
@@ -23,7 +24,7 @@ status = stream_status(
     on_stop="\\; weight-gestures-dtw weight auto")
 
 # ---------------------------------------------------------------- map driver (subpatch)
-MX, MY, C = 600, 375, 24  # the map's place on the main canvas, cell size
+MX, MY, C = 660, 190, 24  # the map's place on the main canvas, cell size
 driver = Canvas("#N canvas 80 80 1000 640 map-driver 0;")
 s = driver
 s.text(10, 10, "20 times a second: the latest filtered frame colours the 144 cells (white 0 N "
@@ -92,6 +93,143 @@ s.chain(thk, mh, snd3)
 s.wire(ta, 0, msg0)
 s.wire(msg0, 0, gate_, 1)
 
+# ---------------------------------------------------------------- the chain (subpatch)
+# columns: the OSC input, [niw/floor] and [niw/contacts] down the left; the plain and
+# tagged OSC out in the middle; the tile range, the id base, the frame forwarding and the
+# source number on the right
+ch = Canvas("#N canvas 60 60 1240 780 chain 0;")
+ch.text(10, 10, "the chain: OSC in -> [niw/floor] -> [niw/contacts] -> /niw/contact \\, TUIO out "
+        "\\; the recorded walk of [pd demo] comes in at [r \\$0-demo-frame]", 110)
+rl = ch.obj(10, 50, "r \\$0-listen")
+nr = ch.obj(10, 80, "netreceive -u -b")
+op0 = ch.obj(10, 110, "list prepend osc")
+op = ch.obj(10, 140, "list trim")
+ch.text(160, 80, "[niw/floor] reads the OSC bytes itself: [oscparse] would print a line for "
+        "every malformed packet \\, [niw/floor] counts them and reports at most once a second", 50)
+rdm = ch.obj(130, 170, "r \\$0-demo-frame")
+rfs = ch.obj(250, 170, "r floor-server-filter")
+rsq = ch.obj(410, 170, "r \\$0-status-request")
+rrt = ch.obj(560, 170, "r \\$0-rate")
+fl = ch.obj(10, 200, "niw/floor")
+sfn = ch.obj(130, 240, "s \\$0-frame-number")
+sfr = ch.obj(265, 240, "s \\$0-frame")
+sfs = ch.obj(350, 240, "s \\$0-floor-status")
+rcs = ch.obj(130, 290, "r floor-server-contacts")
+ct = ch.obj(10, 330, "niw/contacts")
+tt = ch.obj(10, 370, "t a a a")
+scs = ch.obj(130, 370, "s \\$0-contacts-status")
+tu = ch.obj(10, 410, "niw/tuio")
+sct = ch.obj(290, 410, "s \\$0-contacts")
+ro = ch.obj(100, 450, "route contact alive frame")
+sp_pc = ch.obj(100, 480, "spigot 1")
+sp_pa = ch.obj(280, 480, "spigot 1")
+of1 = ch.obj(100, 510, "oscformat -f ifff niw contact")
+of2 = ch.obj(280, 540, f"oscformat -f {'i' * 64} niw contacts alive, f 24")
+ch.text(465, 450, "(ids as OSC ints \\; [oscformat] sends floats after the 64th)", 34)
+rtu = ch.obj(10, 620, "r \\$0-tuio")
+rag = ch.obj(100, 620, "r \\$0-aggregator")
+na = ch.obj(100, 650, "netsend -u -b")
+nt = ch.obj(10, 690, "netsend -u -b")
+ch.chain(rl, nr, op0, op, fl)
+for r in (rdm, rfs, rrt, rsq):
+    ch.wire(r, 0, fl)
+ch.wire(rrt, 0, tu)
+ch.wire(rsq, 0, ct)
+ch.wire(fl, 0, ct, 0)
+ch.wire(fl, 1, ct, 1)
+ch.wire(fl, 1, sfn)
+ch.wire(fl, 0, sfr)
+ch.wire(fl, 3, sfs)
+ch.wire(rcs, 0, ct)
+ch.wire(ct, 1, scs)
+ch.wire(ct, 0, tt)
+ch.wire(tt, 0, tu)
+ch.wire(tt, 1, ro)
+ch.wire(tt, 2, sct)
+ch.wire(ro, 0, sp_pc)
+ch.wire(ro, 1, sp_pa)
+ch.wire(sp_pc, 0, of1)
+ch.wire(sp_pa, 0, of2)
+ch.wire(of1, 0, na)
+ch.wire(of2, 0, na)
+ch.wire(rag, 0, na)
+ch.wire(tu, 0, nt)
+ch.wire(rtu, 0, nt)
+# weight gestures from the floor's total force
+rt = ch.obj(560, 240, "route total")
+wg = ch.obj(560, 270, "weight-gestures 0")
+ch.text(560, 300, "crouch and jump zoom: /niw/gesture and /niw/nav/zoom to the clients (9002 \\; "
+        "weight-gestures-osc HOST PORT)", 36)
+ch.wire(fl, 2, rt)
+ch.wire(rt, 0, wg)
+# plain (/niw/contact, /niw/contacts/alive) or, as data server S of a distributed floor,
+# tagged with S (/niw/server/frame i S i N, /niw/server/contact i S i id f x f y f force,
+# /niw/server/alive i S i ids...) for the aggregator's [niw/merge]
+SX = 860
+ch.text(SX, 450, "floor-server-source S: 0 plain \\, 1.. tagged /niw/server/* for [niw/merge]", 44)
+rsrc = ch.obj(SX, 495, "r floor-server-source")
+tsrc = ch.obj(SX, 525, "t f f f f")
+tag_on = ch.obj(SX + 80, 560, "!= 0")
+plain_on = ch.obj(SX + 140, 560, "== 0")
+msrc = ch.msg(SX, 600, "contacts as data server \\$1 of a distributed floor (/niw/server/*) \\, "
+              "or 0: plain /niw/contact, f 50")
+psrc = ch.obj(SX, 650, "print floor-server")
+ch.chain(rsrc, tsrc)
+ch.wire(tsrc, 3, msrc)
+ch.wire(msrc, 0, psrc)
+ch.wire(tsrc, 2, plain_on)
+ch.wire(tsrc, 1, tag_on)
+ch.wire(plain_on, 0, sp_pc, 1)
+ch.wire(plain_on, 0, sp_pa, 1)
+for k, (outlet, fmt, addr) in enumerate(((0, "iifff", "niw server contact"), (1, "i" * 66 + ", f 24", "niw server alive"),
+                                         (2, "ii", "niw server frame"))):
+    x = 470 + 140 * k
+    sp = ch.obj(x, 560, "spigot 0")
+    lp = ch.obj(x, 590, "list prepend 0")
+    fmt_, width = (fmt.split(", ") + [None])[:2]
+    of = ch.obj(x, 620 + 30 * k + (20 if k == 2 else 0), f"oscformat -f {fmt_} {addr}" + (f", {width}" if width else ""))
+    ch.wire(ro, outlet, sp)
+    ch.wire(tag_on, 0, sp, 1)
+    ch.chain(sp, lp, of)
+    ch.wire(tsrc, 0, lp, 1)
+    ch.wire(of, 0, na)
+# the tile range and the id base
+ch.text(SX, 40, "a part of the floor (floor-server-tiles) \\, the ids (floor-server-idbase)", 44)
+rti = ch.obj(SX, 80, "r floor-server-tiles")
+mti = ch.msg(SX, 110, "tiles \\$1 \\$2")
+pti = ch.msg(SX + 170, 110, "serving tiles \\$1 to \\$2")
+rib = ch.obj(SX, 150, "r floor-server-idbase")
+fib = ch.obj(SX + 170, 150, "makefilename %d")  # 1000000, not 1e+06
+mib = ch.msg(SX, 180, "idbase \\$1")
+pib = ch.msg(SX + 170, 180, "new contacts' ids from \\$1")
+pts = ch.obj(SX + 170, 210, "print floor-server")
+ch.chain(rti, mti, fl)
+ch.wire(rti, 0, pti)
+ch.wire(pti, 0, pts)
+ch.chain(rib, mib, ct)
+ch.wire(rib, 0, fib)
+ch.wire(fib, 0, pib)
+ch.wire(pib, 0, pts)
+# the frames on to the aggregator's feet tracker (patches/aggregator.pd), unchanged,
+# unless floor-server-forward 0
+ch.text(SX, 260, "the frames on to the aggregator (floor-server-forward)", 44)
+rfw = ch.obj(SX, 300, "r floor-server-forward")
+tfw = ch.obj(SX, 330, "t f f")
+fw = ch.obj(SX, 400, "spigot 1")
+sfw = ch.obj(SX + 100, 360, "sel 0 1")
+mfw0 = ch.msg(SX + 100, 390, "frames to the aggregator: off")
+mfw1 = ch.msg(SX + 100, 415, "frames to the aggregator: on")
+pfw = ch.obj(SX + 100, 440 - 0, "print floor-server")
+ch.wire(nr, 0, fw)
+ch.wire(fw, 0, na)
+ch.chain(rfw, tfw)
+ch.wire(tfw, 1, fw, 1)
+ch.wire(tfw, 0, sfw)
+ch.wire(sfw, 0, mfw0)
+ch.wire(sfw, 1, mfw1)
+ch.wire(mfw0, 0, pfw)
+ch.wire(mfw1, 0, pfw)
+
 # ---------------------------------------------------------------- the main canvas
 m = Canvas("#N canvas 30 30 1000 760 12;")
 m.text(10, 10, "floor-server.pd - the floor's data server (seed section 1): raw force frames "
@@ -99,11 +237,10 @@ m.text(10, 10, "floor-server.pd - the floor's data server (seed section 1): raw 
        "persistent ids) -> /niw/contact and /niw/contacts/alive to the aggregator (with the frames "
        "as received \\, for its feet tracker) \\, and TUIO "
        "1.1 cursors to any TUIO client", 130)
-m.text(10, 55, "Headless: pd -nogui -nosound -open floor-server.pd [-send \"floor-server-listen "
+m.text(10, 78, "Headless: pd -nogui -nosound -open floor-server.pd [-send \"floor-server-listen "
        "9100\"] ... \\, or as an abstraction: [floor-server LISTEN AGGREGATOR-PORT TUIO-PORT] "
-       "(0 = default). Control by message:", 130)
-y = 100
-for name, what in [
+       "(0 = default). Control by message:", 84)
+y = message_table(m, 10, 134, [
         ("floor-server-listen PORT", "UDP port for /niw/floor/frame and /niw/floor/tile (default 9000)"),
         ("floor-server-aggregator HOST PORT", "where contacts and the frames go (default localhost 9001)"),
         ("floor-server-tuio HOST PORT", "where the TUIO bundles go (default localhost 3333)"),
@@ -112,156 +249,25 @@ for name, what in [
         ("floor-server-filter MESSAGE", "a setting for [niw/floor]: median 5 \\, lowpass 20 \\, tare ..."),
         ("floor-server-contacts MESSAGE", "a setting for [niw/contacts]: threshold 30 \\, reach 0.3 ..."),
         ("floor-server-tiles FIRST LAST", "serve only tiles FIRST..LAST (r * 6 + c \\; a distributed floor: 0 17 and 18 35)"),
-        ("floor-server-idbase N", "new contacts' ids count up from N (e.g. 1000000 on a second server)"),
+        ("floor-server-idbase N", "new contacts' ids count up from N (e.g. a million on a second server)"),
         ("floor-server-source S", "S = 1.. : data server S of a distributed floor: /niw/server/* to the aggregator's [niw/merge] \\; 0: /niw/contact (default)"),
         ("floor-server-status bang", "one status line on the console now"),
-]:
-    m.text(20, y, name)
-    m.text(320, y, "- " + what, 80)
-    y += 22
-m.text(10, y + 4, "The console: one line per setting \\, and frames N lost N late N badlength N "
+], name_w=34, desc_w=46)
+m.text(10, y + 6, "The console: one line per setting \\, and frames N lost N late N badlength N "
        "nonfinite N malformed N unknown N incomplete N contacts N nextid N when a stream starts "
-       "\\, every 10 s while it runs \\, and when it stops.", 130)
-
-X, Y = 10, 440
-m.text(X, Y - 25, "the chain")
-rl = m.obj(X, Y, "r \\$0-listen")
-nr = m.obj(X, Y + 30, "netreceive -u -b")
-op0 = m.obj(X, Y + 60, "list prepend osc")
-op = m.obj(X, Y + 85, "list trim")
-m.text(X + 150, Y + 45, "[niw/floor] reads the OSC bytes itself: [oscparse] would print a "
-       "line for every malformed packet \\, [niw/floor] counts them and reports at most once "
-       "a second", 44)
-rfs = m.obj(X + 150, Y + 115, "r floor-server-filter")
-rrt = m.obj(X + 480, Y + 115, "r \\$0-rate")
-fl = m.obj(X, Y + 145, "niw/floor")
-sfn = m.obj(X + 140, Y + 180, "s \\$0-frame-number")
-sfr = m.obj(X + 300, Y + 180, "s \\$0-frame")
-sfs = m.obj(X + 300, Y + 210, "s \\$0-floor-status")
-rcs = m.obj(X + 150, Y + 215, "r floor-server-contacts")
-ct = m.obj(X, Y + 245, "niw/contacts")
-scs = m.obj(X + 300, Y + 275, "s \\$0-contacts-status")
-rsq = m.obj(X + 320, Y + 115, "r \\$0-status-request")
-tt = m.obj(X, Y + 280, "t a a a")
-sct = m.obj(X + 170, Y + 310, "s \\$0-contacts")
-tu = m.obj(X, Y + 320, "niw/tuio")
-ro = m.obj(X + 90, Y + 350, "route contact alive frame")
-of1 = m.obj(X + 90, Y + 380, "oscformat -f ifff niw contact")
-of2 = m.obj(X + 250, Y + 410, f"oscformat -f {'i' * 64} niw contacts alive, f 24")
-rag = m.obj(X + 200, Y + 470, "r \\$0-aggregator")
-na = m.obj(X + 90, Y + 500, "netsend -u -b")
-rtu = m.obj(X + 10, Y + 440, "r \\$0-tuio")
-nt = m.obj(X, Y + 500, "netsend -u -b")
-m.text(X + 450, Y + 380, "(ids as OSC ints \\; [oscformat] sends floats after the 64th)", 22)
-m.chain(rl, nr, op0, op, fl)
-m.wire(rfs, 0, fl)
-m.wire(rrt, 0, fl)
-m.wire(rrt, 0, tu)
-m.wire(rsq, 0, fl)
-m.wire(rsq, 0, ct)
-m.wire(fl, 0, ct, 0)
-m.wire(fl, 1, ct, 1)
-m.wire(fl, 1, sfn)
-m.wire(fl, 0, sfr)
-m.wire(fl, 3, sfs)
-m.wire(rcs, 0, ct)
-m.wire(ct, 1, scs)
-m.wire(ct, 0, tt)
-m.wire(tt, 0, tu)
-m.wire(tt, 1, ro)
-m.wire(tt, 2, sct)
-# plain (/niw/contact, /niw/contacts/alive) or, as data server S of a distributed floor,
-# tagged with S (/niw/server/frame i S i N, /niw/server/contact i S i id f x f y f force,
-# /niw/server/alive i S i ids...) for the aggregator's [niw/merge]
-SX = X + 620
-m.text(SX, Y + 300, "floor-server-source S: 0 plain \\, 1.. tagged /niw/server/* for [niw/merge]", 40)
-rsrc = m.obj(SX, Y + 350, "r floor-server-source")
-tsrc = m.obj(SX, Y + 380, "t f f f f")
-plain_on = m.obj(SX + 250, Y + 410, "== 0")
-tag_on = m.obj(SX + 200, Y + 440, "!= 0")
-msrc = m.msg(SX + 300, Y + 470, "contacts as data server \\$1 of a distributed floor (/niw/server/*) \\, or 0: plain /niw/contact")
-psrc = m.obj(SX + 300, Y + 500, "print floor-server")
-m.chain(rsrc, tsrc)
-m.wire(tsrc, 3, msrc)
-m.wire(msrc, 0, psrc)
-m.wire(tsrc, 2, plain_on)
-m.wire(tsrc, 1, tag_on)
-sp_pc = m.obj(X + 90, Y + 380 - 0, "spigot 1")
-sp_pa = m.obj(X + 250, Y + 380, "spigot 1")
-m.wire(ro, 0, sp_pc)
-m.wire(ro, 1, sp_pa)
-m.wire(plain_on, 0, sp_pc, 1)
-m.wire(plain_on, 0, sp_pa, 1)
-# [oscformat] boxes one line lower
-tagged = []
-for k, (outlet, fmt, addr) in enumerate(((0, "iifff", "niw server contact"), (1, "i" * 66 + ", f 24", "niw server alive"),
-                                         (2, "ii", "niw server frame"))):
-    x = SX + 150 * k
-    sp = m.obj(x, Y + 530, "spigot 0")
-    lp = m.obj(x, Y + 560, "list prepend 0")
-    fmt_, width = (fmt.split(", ") + [None])[:2]
-    of = m.obj(x, Y + 590, f"oscformat -f {fmt_} {addr}" + (f", {width}" if width else ""))
-    m.wire(ro, outlet, sp)
-    m.wire(tag_on, 0, sp, 1)
-    m.chain(sp, lp, of)
-    m.wire(tsrc, 0, lp, 1)
-    tagged.append(of)
-m.wire(sp_pc, 0, of1)
-m.wire(sp_pa, 0, of2)
-m.wire(of1, 0, na)
-m.wire(of2, 0, na)
-for of in tagged:
-    m.wire(of, 0, na)
-# the tile range and the id base
-TX, TY = SX, Y + 650
-m.text(TX, TY - 25, "a part of the floor (floor-server-tiles) \\, the ids (floor-server-idbase)")
-rti = m.obj(TX, TY, "r floor-server-tiles")
-mti = m.msg(TX, TY + 30, "tiles \\$1 \\$2")
-pti = m.msg(TX + 170, TY + 30, "serving tiles \\$1 to \\$2")
-rib = m.obj(TX, TY + 70, "r floor-server-idbase")
-mib = m.msg(TX, TY + 100, "idbase \\$1")
-pib = m.msg(TX + 170, TY + 100, "new contacts' ids from \\$1")
-pts = m.obj(TX + 170, TY + 130, "print floor-server")
-m.chain(rti, mti, fl)
-m.wire(rti, 0, pti)
-m.wire(pti, 0, pts)
-m.chain(rib, mib, ct)
-fib = m.obj(TX + 170, TY + 70, "makefilename %d")  # 1000000, not 1e+06
-m.wire(rib, 0, fib)
-m.wire(fib, 0, pib)
-m.wire(pib, 0, pts)
-m.wire(rag, 0, na)
-# the frames on to the aggregator's feet tracker (patches/aggregator.pd), unchanged,
-# unless floor-server-forward 0
-FY = Y + 640
-m.text(X, FY - 25, "the frames on to the aggregator (floor-server-forward)")
-fw = m.obj(X, FY + 30, "spigot 1")
-rfw = m.obj(X + 80, FY, "r floor-server-forward")
-tfw = m.obj(X + 80, FY + 30, "t f f")
-sfw = m.obj(X + 230, FY + 30, "sel 0 1")
-mfw0 = m.msg(X + 230, FY + 60, "frames to the aggregator: off")
-mfw1 = m.msg(X + 230, FY + 85, "frames to the aggregator: on")
-pfw = m.obj(X + 230, FY + 110, "print floor-server")
-m.wire(nr, 0, fw)
-m.wire(fw, 0, na)
-m.chain(rfw, tfw)
-m.wire(tfw, 1, fw, 1)
-m.wire(tfw, 0, sfw)
-m.wire(sfw, 0, mfw0)
-m.wire(sfw, 1, mfw1)
-m.wire(mfw0, 0, pfw)
-m.wire(mfw1, 0, pfw)
-m.wire(tu, 0, nt)
-m.wire(rtu, 0, nt)
-rt = m.obj(X + 330, Y + 500, "route total")
-wg = m.obj(X + 330, Y + 530, "weight-gestures 0")
-m.text(X + 330, Y + 560, "crouch and jump zoom: /niw/gesture and /niw/nav/zoom to the clients (9002 \\; weight-gestures-osc HOST PORT)", 28)
-m.wire(fl, 2, rt)
-m.wire(rt, 0, wg)
-m.sub(X, Y + 560, "settings", settings)
-m.sub(X + 110, Y + 560, "status", status)
-m.sub(X + 200, Y + 560, "map-driver", driver)
-m.text(X, Y + 595, "ports \\, console lines \\, drawing", 40)
+       "\\, every 10 s while it runs \\, and when it stops.", 84)
+y += 70
+demo_toggle(m, 10, y, "<- a recorded walk (two people crossing \\, from niw sim floor) into the "
+            "chain: the map comes alive without any other program (floor-server-demo 1|0)", "floor-server-demo", 80)
+y += 50
+m.sub(10, y, "chain", ch)
+m.sub(80, y, "demo", frame_demo("data/two-walkers.txt", "Two people crossing the floor in "
+      "opposite directions (patches/data/two-walkers.txt: niw sim floor --script two-walkers "
+      "--seconds 6 \\, every 4th frame \\, newtons rounded).", "\\$0-demo-frame"))
+m.sub(150, y, "settings", settings)
+m.sub(240, y, "status", status)
+m.sub(320, y, "map-driver", driver)
+m.text(10, y + 28, "the processing \\, the recording \\, ports \\, console lines \\, drawing", 80)
 
 # the pressure map: 12 x 12 sensor cells, 2 x 2 per tile, y up
 m.text(MX, MY - 50, "the pressure map: the 12 x 12 sensors (2 x 2 per tile \\, y up) \\, white 0 "

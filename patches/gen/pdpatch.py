@@ -232,3 +232,58 @@ def stream_status(name, objects, second, second_fields, on_stop=None):
     s.wire(met, 0, running)
     s.wire(running, 0, sst2)
     return s
+
+
+def message_table(m, x, y, rows, name_w=34, desc_x=None, desc_w=46, font=12):
+    """A two-column table of comments on canvas m from (x, y): each row's name (wrapped at
+    name_w characters) and, at desc_x, its description (desc_w); each row starts below the
+    taller of the two. Returns the y below the table."""
+    import pdbox
+    fw, fh = pdbox.font_metrics(font)
+    desc_x = desc_x if desc_x is not None else x + name_w * fw + 12
+    for name, what in rows:
+        m.text(x, y, name, name_w)
+        m.text(desc_x, y, what, desc_w)
+        h = max(pdbox.box_rect("text", 0, 0, pdbox.display_text(pdbox.atoms(t)), w, fw, fh)[3]
+                for t, w in ((name, name_w), (what, desc_w)))
+        y += h + 3
+    return y
+
+
+def frame_demo(path, what, send, rate_hz=25):
+    """The `demo` subpatch: while receiver $0-demo is non-zero, the recorded frames in
+    `path` (a text file beside the patch, one frame of values a line) go to `send` at
+    rate_hz, looping. Reading happens when the patch opens, playing costs one [text get]
+    a frame."""
+    s = Canvas("#N canvas 120 120 620 400 demo 0;")
+    s.text(10, 10, f"{what} Played while the toggle on the main canvas is on \\, "
+           f"{rate_hz} frames a second \\, round and round.", 80)
+    lb = s.obj(10, 70, "loadbang")
+    tl = s.obj(10, 100, "t b b")
+    rd = s.msg(10, 130, f"read -c {path}")
+    td = s.obj(10, 160, "text define \\$0-rec")
+    sz = s.obj(200, 130, "text size \\$0-rec")
+    rdemo = s.obj(10, 210, "r \\$0-demo")
+    met = s.obj(10, 240, f"metro {1000 // rate_hz}")
+    cnt = s.obj(10, 270, "f")
+    inc = s.obj(60, 270, "+ 1")
+    md = s.obj(110, 270, "mod 1")
+    get = s.obj(10, 300, "text get \\$0-rec")
+    out = s.obj(10, 330, f"s {send}")
+    s.chain(lb, tl)
+    s.wire(tl, 1, rd)
+    s.wire(rd, 0, td)
+    s.wire(tl, 0, sz)
+    s.wire(sz, 0, md, 1)
+    s.chain(rdemo, met, cnt, get, out)
+    s.wire(cnt, 0, inc)
+    s.chain(inc, md)
+    s.wire(md, 0, cnt, 1)
+    return s
+
+
+def demo_toggle(m, x, y, what, receive, width=50):
+    """The demo's toggle (sends $0-demo; `receive` 1/0 switches it from outside, e.g.
+    pd -send "floor-server-demo 1") and what it plays, on canvas m at (x, y)."""
+    m.obj(x, y, f"tgl 19 0 \\$0-demo {receive} empty 17 7 0 10 #fcfcfc #000000 #000000 0 1")
+    m.text(x + 26, y, what, width)

@@ -34,7 +34,12 @@ export DISPLAY=:$(head -n 1 "$work/display")
 rm -rf "$out"
 mkdir -p "$out"
 patches=(help/*.pd patches/*.pd)
-for p in "${patches[@]}"; do echo "$top/$(dirname "$p") $(basename "$p")"; done > "$work/list"
+# a patch with a [pd demo] (its toggle receives NAME-demo) plays it before its screenshot
+for p in "${patches[@]}"; do
+  demo=$(basename "$p" .pd)-demo
+  grep -q " $demo " "$p" || demo=
+  echo "$top/$(dirname "$p") $(basename "$p") $demo"
+done > "$work/list"
 NIW_GUI_LIST=$work/list NIW_GUI_OUT=$out timeout 120 pd -noprefs -nosound \
   -path "$top/tests/e2e/lib/gui" -path "$top/build/pd" -path "$top/help" -path "$top/patches" \
   > "$out/pd.log" 2>&1

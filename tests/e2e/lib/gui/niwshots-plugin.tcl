@@ -1,8 +1,9 @@
 # A Pd GUI plugin for tests/e2e/gui_patches.sh, loaded only when that test puts this
 # folder on the search path and sets NIW_GUI_LIST. It opens the patches listed there (one
 # "folder name" a line) in turn, waits until each window has finished drawing, saves a
-# screenshot of every window it opened (ImageMagick import), writes the canvas items'
-# boxes for the layout check, closes the patch and goes on; at the end it writes every
+# screenshot of every window it opened (ImageMagick import; a patch with a demo, given as
+# a third word, plays it for 2 s first), writes the canvas items' boxes for the layout
+# check, closes the patch and goes on; at the end it writes every
 # console line of level error and every Tcl error to NIW_GUI_OUT/console.txt and quits.
 if {![info exists ::env(NIW_GUI_LIST)]} { return }
 
@@ -52,30 +53,36 @@ proc ::niwshots::next {} {
     }
     set item [lindex $queue 0]
     set queue [lrange $queue 1 end]
-    lassign $item dir name
+    lassign $item dir name demo
     set before [toplevels]
     pdsend "pd open [enquote_path $name] [enquote_path $dir]"
-    after 150 [list ::niwshots::wait $name $before -1 0]
+    after 150 [list ::niwshots::wait $name $before -1 0 $demo]
 }
 
 # waits until the new windows exist and their item count has not changed for 150 ms
-proc ::niwshots::wait {name before lastcount tries} {
+proc ::niwshots::wait {name before lastcount tries demo} {
     set new {}
     foreach w [toplevels] { if {[lsearch -exact $before $w] < 0} { lappend new $w } }
     set count 0
     foreach w $new { incr count [llength [$w.c find all]] }
     if {[llength $new] == 0 || $count != $lastcount} {
         if {$tries < 60} {
-            after 150 [list ::niwshots::wait $name $before $count [expr {$tries + 1}]]
+            after 150 [list ::niwshots::wait $name $before $count [expr {$tries + 1}] $demo]
             return
         }
         lappend ::niwshots::errors "level 1: $name: no window drew within 9 s"
     }
     update idletasks
-    after 100 [list ::niwshots::shoot $name $new]
+    if {$demo ne ""} {
+        # a patch with a recorded demo: play it for 2 s so the screenshot shows the map alive
+        pdsend "$demo 1"
+        after 2000 [list ::niwshots::shoot $name $new $demo]
+    } else {
+        after 100 [list ::niwshots::shoot $name $new $demo]
+    }
 }
 
-proc ::niwshots::shoot {name windows} {
+proc ::niwshots::shoot {name windows demo} {
     variable out
     set base [file rootname $name]
     set k 0
@@ -96,6 +103,7 @@ proc ::niwshots::shoot {name windows} {
         incr k
     }
     close $dump
+    if {$demo ne ""} { pdsend "$demo 0" }
     # close the patch's own window (that closes its open subpatches too)
     set top [lindex $windows 0]
     foreach w $windows { if {[string match "$name*" [wm title $w]]} { set top $w } }
