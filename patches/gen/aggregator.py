@@ -9,11 +9,12 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import pdtidy  # noqa: E402
-from pdpatch import Canvas, ports_settings, pressure_map_cells, pressure_map_driver, stream_status  # noqa: E402
+from pdpatch import (Canvas, demo_toggle, frame_demo, message_table, ports_settings,  # noqa: E402
+                     pressure_map_cells, pressure_map_driver, stream_status, text_block, text_height)
 
 DOTS = 16                  # particles drawn per foot
 SERVERS = 2                # data servers of a distributed floor: [niw/merge SERVERS]
-MX, MY, C = 620, 360, 24   # the map's place on the main canvas, cell size
+MX, MY, C = 660, 190, 24   # the map's place on the main canvas, cell size
 SPAN = 12 * C              # the map's width in pixels: 1.8288 m
 
 
@@ -33,7 +34,7 @@ s = driver
 s.text(10, 10, "20 times a second the latest filtered frame colours the 144 cells and the "
        "feet markers move (green left \\, red right \\; large while in contact) \\; 10 times a "
        f"second {DOTS} particles per foot (cloud {DOTS} to [niw/feet]) move the small dots. "
-       "Drawing costs nothing when pd runs without its GUI.", 110)
+       "Drawing costs nothing when pd runs without its GUI.", 140)
 tick = pressure_map_driver(s, "\\$0-frame")
 # the feet: the latest estimate of each, drawn on the tick
 FX = 420
@@ -43,7 +44,7 @@ tick_feet = s.obj(FX + 200, 80, "t b b")
 s.wire(tick, 0, tick_feet)
 s.wire(rfe, 0, rfe_route)
 for side, k in (("left", 0), ("right", 1)):
-    x = FX + 170 * k
+    x = FX + 340 * k
     store = s.obj(x, 140, "list store")
     un = s.obj(x, 170, "unpack f f f f")
     ex = s.obj(x, 200, f"expr {px(1)} - 3 - 4 * $f4 \\; {px(2, True)} - 3 - 4 * $f4 \\; 6 + 8 * $f4")
@@ -61,34 +62,34 @@ for side, k in (("left", 0), ("right", 1)):
     s.chain(pk, mv, out)
 # the cloud: every second tick ask [niw/feet] for DOTS particles per foot; each pair of
 # the answer moves one dot $0-dot-SIDE-K
-CX = 20
-half = s.obj(CX, 480, "f")
-alt = s.obj(CX + 40, 480, "== 0")
-sel = s.obj(CX, 510, "sel 1")
-ask = s.msg(CX, 540, f"cloud {DOTS}")
-sfe = s.obj(CX, 570, "s \\$0-feet-in")
+CX, CY = 20, 462
+half = s.obj(CX, CY, "f")
+alt = s.obj(CX + 40, CY, "== 0")
+sel = s.obj(CX, CY + 30, "sel 1")
+ask = s.msg(CX, CY + 60, f"cloud {DOTS}")
+sfe = s.obj(CX, CY + 90, "s \\$0-feet-in")
 s.wire(tick, 0, half)
 s.wire(half, 0, alt)
 s.wire(alt, 0, half, 1)
 s.wire(half, 0, sel)
 s.chain(sel, ask, sfe)
-rcl = s.obj(CX + 200, 480, "r \\$0-cloud")
-route_side = s.obj(CX + 200, 510, "route left right")
+rcl = s.obj(CX + 200, CY, "r \\$0-cloud")
+route_side = s.obj(CX + 200, CY + 30, "route left right")
 s.wire(rcl, 0, route_side)
 for side, k in (("left", 0), ("right", 1)):
-    x = CX + 200 + 300 * k
-    t = s.obj(x, 540, "t a b")
-    zero = s.msg(x + 60, 570, "0")
-    drip = s.obj(x, 600, "list split 2")
-    cnt = s.obj(x + 120, 630, "f")
-    inc = s.obj(x + 160, 630, "+ 1")
-    pair = s.obj(x, 630, "t l b")
-    ex = s.obj(x, 660, f"expr min(max({px(1)} \\, {MX - 40}) \\, {MX + SPAN + 40}) - 2 \\; "
+    x = CX + 200 + 400 * k
+    t = s.obj(x, CY + 60, "t a b")
+    zero = s.msg(x + 100, CY + 90, "0")
+    drip = s.obj(x, CY + 90, "list split 2")
+    cnt = s.obj(x + 120, CY + 120, "f")
+    inc = s.obj(x + 160, CY + 120, "+ 1")
+    pair = s.obj(x, CY + 120, "t l b")
+    ex = s.obj(x, CY + 150, f"expr min(max({px(1)} \\, {MX - 40}) \\, {MX + SPAN + 40}) - 2 \\; "
                        f"min(max({px(2, True)} \\, {MY - 40}) \\, {MY + SPAN + 40}) - 2")
-    pk = s.obj(x, 690, "pack f f")
-    mv = s.msg(x, 720, "pos \\$1 \\$2")
-    name = s.obj(x + 120, 660, f"makefilename \\$0-dot-{side}-%d")
-    snd = s.obj(x, 750, "send")
+    pk = s.obj(x, CY + 195, "pack f f")
+    mv = s.msg(x, CY + 225, "pos \\$1 \\$2")
+    name = s.obj(x + 200, CY + 120, f"makefilename \\$0-dot-{side}-%d")
+    snd = s.obj(x, CY + 255, "send")
     s.wire(route_side, k, t)
     s.wire(t, 1, zero)
     s.wire(zero, 0, cnt, 1)
@@ -105,6 +106,136 @@ for side, k in (("left", 0), ("right", 1)):
     s.wire(ex, 0, pk, 0)
     s.chain(pk, mv, snd)
 
+# ---------------------------------------------------------------- the chain (subpatch)
+ch = Canvas("#N canvas 60 60 1240 780 chain 0;")
+X, Y = 10, 50
+ch.text(X, 10, "the chain: OSC in -> [niw/floor] -> [niw/feet] -> /niw/foot out \\; [niw/fuse] and [niw/merge] on the right \\; the recorded walk of [pd demo] comes in at [r \\$0-demo-frame]", 110)
+rl = ch.obj(X, Y, "r \\$0-listen")
+nr = ch.obj(X, Y + 30, "netreceive -u -b")
+tp = ch.obj(X, Y + 60, "t a a")
+# which address: the 6th byte of "/niw/c..." or "/niw/ch..." sends a packet to [oscparse],
+# anything else (frames, and malformed bytes) to [niw/floor]
+sp6 = ch.obj(X + 200, Y + 90, "list split 6")
+sp5 = ch.obj(X + 200, Y + 120, "list split 5")
+is_other = ch.obj(X + 200, Y + 150, "expr $f1 == 99 || $f1 == 109 || $f1 == 115")
+not_other = ch.obj(X + 330, Y + 180, "== 0")
+short = ch.msg(X + 330, Y + 120, "0")
+gate_floor = ch.obj(X, Y + 210, "spigot 1")
+gate_other = ch.obj(X + 420, Y + 210, "spigot 0")
+op0 = ch.obj(X, Y + 240, "list prepend osc")
+op = ch.obj(X, Y + 265, "list trim")
+rfs = ch.obj(X + 100, Y + 300, "r aggregator-filter")
+rrt = ch.obj(X + 260, Y + 300, "r \\$0-rate")
+rsq = ch.obj(X + 360, Y + 300, "r \\$0-status-request")
+fl = ch.obj(X, Y + 330, "niw/floor")
+rdm = ch.obj(X + 520, Y + 300, "r \\$0-demo-frame")
+ch.wire(rdm, 0, fl)
+sfn = ch.obj(X + 160, Y + 360, "s \\$0-frame-number")
+sfr = ch.obj(X + 320, Y + 360, "s \\$0-frame")
+sfs = ch.obj(X + 320, Y + 385, "s \\$0-floor-status")
+rtr = ch.obj(X + 150, Y + 375, "r aggregator-tracker")
+rfi = ch.obj(X + 150, Y + 400, "r \\$0-feet-in")
+ft = ch.obj(X, Y + 430, "niw/feet 1000 1")
+ch.text(X + 140, Y + 430, "1000 particles \\, the improved filter", 30)
+sfe = ch.obj(X, Y + 465, "s \\$0-feet")
+ro = ch.obj(X, Y + 490, "route left right")
+pl = ch.obj(X, Y + 520, "list prepend left")
+prr = ch.obj(X + 150, Y + 520, "list prepend right")
+of = ch.obj(X, Y + 555, "oscformat -f sfffi niw foot")
+rcl = ch.obj(X + 200, Y + 590, "r \\$0-clients")
+ns = ch.obj(X, Y + 620, "netsend -u -b")
+info = ch.obj(X + 300, Y + 465, "route cloud")
+scl = ch.obj(X + 300, Y + 495, "s \\$0-cloud")
+sfst = ch.obj(X + 400, Y + 525, "s \\$0-feet-status")
+osp = ch.obj(X + 420, Y + 240, "oscparse")
+ch.wire(tp, 1, sp6)
+ch.wire(sp6, 0, sp5)
+ch.wire(sp6, 2, short)  # shorter than 6 bytes: [niw/floor] counts it
+ch.wire(sp5, 1, is_other)
+ch.wire(is_other, 0, not_other)
+ch.wire(is_other, 0, gate_other, 1)
+ch.wire(not_other, 0, gate_floor, 1)
+ch.wire(short, 0, is_other)
+ch.wire(tp, 0, gate_floor)
+ch.wire(tp, 0, gate_other)
+ch.chain(rl, nr, tp)
+ch.chain(gate_floor, op0, op, fl)
+ch.wire(gate_other, 0, osp)
+ost = ch.obj(X + 420, Y + 265, "list trim")
+oso = ch.obj(X + 560, Y + 295, "s aggregator-osc")
+ch.chain(osp, ost, oso)
+# the fusion: /niw/mocap/marker, the floor's contacts and the tracker's feet -> [niw/fuse]
+FX, FY = X + 620, Y + 330
+orn = ch.obj(FX, FY, "route niw")
+ork = ch.obj(FX, FY + 25, "route mocap contact contacts server")
+orm = ch.obj(FX, FY + 55, "route marker")
+opm = ch.obj(FX, FY + 85, "list prepend marker")
+opc = ch.obj(FX + 160, FY + 55, "list prepend contact")
+ora = ch.obj(FX + 330, FY + 55, "route alive")
+opa = ch.obj(FX + 330, FY + 85, "list prepend alive")
+otr = ch.obj(FX, FY + 115, "list trim")
+fu = ch.obj(FX, FY + 150, "niw/fuse")
+ch.text(FX + 90, FY + 150, "from the first marker on: each foot fused", 24)
+fro = ch.obj(FX, FY + 185, "route left right")
+fpl = ch.obj(FX, FY + 215, "list prepend left")
+fpr = ch.obj(FX + 150, FY + 215, "list prepend right")
+fof = ch.obj(FX, FY + 245, "oscformat -f sfffff niw foot fused")
+ch.wire(ost, 0, orn)
+ch.chain(orn, ork, orm, opm, otr, fu, fro, fpl, fof)
+ch.wire(ork, 1, opc)
+ch.wire(opc, 0, otr)
+ch.wire(ork, 2, ora)
+ch.wire(ora, 0, opa)
+ch.wire(opa, 0, otr)
+ch.wire(fro, 1, fpr)
+# a distributed floor: the data servers' tagged contacts -> [niw/merge] -> /niw/contact and
+# /niw/contacts/alive to the clients, and into the fusion
+MX2, MY2 = FX + 330, FY + 115
+mrg = ch.obj(MX2, MY2, f"niw/merge {SERVERS}")
+rmg = ch.obj(MX2 + 150, MY2 - 30, "r aggregator-merge")
+ch.text(MX2 + 130, MY2, "the servers' contacts: one set of ids", 20)
+mro = ch.obj(MX2, MY2 + 35, "route contact alive")
+mof1 = ch.obj(MX2, MY2 + 65, "oscformat -f ifff niw contact")
+mof2 = ch.obj(MX2 + 120, MY2 + 95, f"oscformat -f {'i' * 64} niw contacts alive, f 24")
+mpr = ch.obj(MX2 + 150, MY2 + 35, "print aggregator-merge")
+ch.wire(ork, 3, mrg)
+ch.wire(rmg, 0, mrg)
+ch.wire(mrg, 0, mro)
+ch.wire(mrg, 0, otr)
+ch.wire(mrg, 1, mpr)
+ch.wire(mro, 0, mof1)
+ch.wire(mro, 1, mof2)
+ch.wire(fpr, 0, fof)
+for r in (rfs, rrt, rsq):
+    ch.wire(r, 0, fl)
+ch.wire(rrt, 0, ft)
+ch.wire(rsq, 0, ft)
+ch.wire(rtr, 0, ft)
+ch.wire(rfi, 0, ft)
+# a pause of more than 1 s in the stream: whoever walks on next is tracked afresh
+lbg = ch.obj(X + 480, Y + 395, "loadbang")
+gap = ch.msg(X + 480, Y + 420, "gap 1")
+ch.chain(lbg, gap, ft)
+ch.wire(fl, 0, ft)
+ch.wire(fl, 0, sfr)
+ch.wire(fl, 1, sfn)
+ch.wire(fl, 3, sfs)
+ch.wire(ft, 0, sfe)
+ch.wire(ft, 0, ro)
+ch.wire(ro, 0, pl)
+ch.wire(ro, 1, prr)
+ch.wire(pl, 0, of)
+ch.wire(prr, 0, of)
+ch.wire(of, 0, ns)
+ch.wire(fof, 0, ns)
+ch.wire(mof1, 0, ns)
+ch.wire(mof2, 0, ns)
+ch.wire(ft, 0, fu)  # the tracker's feet into the fusion
+ch.wire(rcl, 0, ns)
+ch.wire(ft, 1, info)
+ch.wire(info, 0, scl)
+ch.wire(info, 1, sfst)
+
 # ---------------------------------------------------------------- the main canvas
 m = Canvas("#N canvas 30 30 1000 760 12;")
 m.text(10, 10, "aggregator.pd - the aggregator's feet tracker (seed sections 1 and 3): force "
@@ -113,9 +244,8 @@ m.text(10, 10, "aggregator.pd - the aggregator's feet tracker (seed sections 1 a
        "/niw/foot left|right x y theta contact to the clients \\, every frame", 130)
 m.text(10, 75, "Headless: pd -nogui -nosound -open aggregator.pd [-send \"aggregator-listen "
        "9101\"] ... \\, or as an abstraction: [aggregator LISTEN CLIENT-PORT] (0 = default). "
-       "Control by message:", 130)
-y = 120
-for name, what in [
+       "Control by message:", 84)
+y = message_table(m, 10, 134, [
         ("aggregator-listen PORT", "UDP port for /niw/floor/frame (default 9001)"),
         ("aggregator-clients HOST PORT", "where /niw/foot goes (default localhost 9002)"),
         ("aggregator-rate HZ", "the frame rate for the filters and the tracker (default 100)"),
@@ -123,11 +253,8 @@ for name, what in [
         ("aggregator-filter MESSAGE", "a setting for [niw/floor]: median 5 \\, lowpass 20 \\, tare ..."),
         ("aggregator-merge MESSAGE", "a setting for [niw/merge]: distance 0.25 \\, reach 0.35 \\, stale 0.1 \\, status ..."),
         ("aggregator-status bang", "one status line on the console now"),
-]:
-    m.text(20, y, name)
-    m.text(320, y, "- " + what, 80)
-    y += 22
-m.text(10, y + 4, "Other /niw/... packets on the same port (/niw/contact \\, /niw/contacts/alive "
+], name_w=30, desc_w=50)
+y = text_block(m, 10, y + 6, "Other /niw/... packets on the same port (/niw/contact \\, /niw/contacts/alive "
        "from floor-server.pd \\, /niw/mocap/marker) go to [oscparse] and out on the receiver "
        "aggregator-osc for other parts of the aggregator \\; the frames go to [niw/floor] \\, "
        "which counts malformed packets and reports them at most once a second. When "
@@ -136,140 +263,26 @@ m.text(10, y + 4, "Other /niw/... packets on the same port (/niw/contact \\, /ni
        f"floor: data servers 1..{SERVERS} (floor-server-source S \\, each serving part of the tiles) "
        "send /niw/server/frame \\, contact and alive tagged with S \\; [niw/merge] makes one set of "
        "contacts of them \\, sent on as /niw/contact and /niw/contacts/alive to the clients (and to "
-       "[niw/fuse]).", 130)
+       "[niw/fuse]).", 84)
 
-X, Y = 10, 420
-m.text(X, Y - 25, "the chain")
-rl = m.obj(X, Y, "r \\$0-listen")
-nr = m.obj(X, Y + 30, "netreceive -u -b")
-tp = m.obj(X, Y + 60, "t a a")
-# which address: the 6th byte of "/niw/c..." or "/niw/m..." sends a packet to [oscparse],
-# anything else (frames, and malformed bytes) to [niw/floor]
-sp6 = m.obj(X + 200, Y + 90, "list split 6")
-sp5 = m.obj(X + 200, Y + 120, "list split 5")
-is_other = m.obj(X + 200, Y + 150, "expr $f1 == 99 || $f1 == 109 || $f1 == 115")
-not_other = m.obj(X + 330, Y + 180, "== 0")
-short = m.msg(X + 330, Y + 120, "0")
-gate_floor = m.obj(X, Y + 210, "spigot 1")
-gate_other = m.obj(X + 420, Y + 210, "spigot 0")
-op0 = m.obj(X, Y + 240, "list prepend osc")
-op = m.obj(X, Y + 265, "list trim")
-rfs = m.obj(X + 100, Y + 300, "r aggregator-filter")
-rrt = m.obj(X + 260, Y + 300, "r \\$0-rate")
-rsq = m.obj(X + 360, Y + 300, "r \\$0-status-request")
-fl = m.obj(X, Y + 330, "niw/floor")
-sfn = m.obj(X + 160, Y + 360, "s \\$0-frame-number")
-sfr = m.obj(X + 320, Y + 360, "s \\$0-frame")
-sfs = m.obj(X + 320, Y + 385, "s \\$0-floor-status")
-rtr = m.obj(X + 150, Y + 375, "r aggregator-tracker")
-rfi = m.obj(X + 150, Y + 400, "r \\$0-feet-in")
-ft = m.obj(X, Y + 430, "niw/feet 1000 1")
-m.text(X + 140, Y + 430, "1000 particles \\, the improved filter", 30)
-sfe = m.obj(X, Y + 465, "s \\$0-feet")
-ro = m.obj(X, Y + 490, "route left right")
-pl = m.obj(X, Y + 520, "list prepend left")
-prr = m.obj(X + 150, Y + 520, "list prepend right")
-of = m.obj(X, Y + 555, "oscformat -f sfffi niw foot")
-rcl = m.obj(X + 200, Y + 590, "r \\$0-clients")
-ns = m.obj(X, Y + 620, "netsend -u -b")
-info = m.obj(X + 300, Y + 465, "route cloud")
-scl = m.obj(X + 300, Y + 495, "s \\$0-cloud")
-sfst = m.obj(X + 400, Y + 525, "s \\$0-feet-status")
-osp = m.obj(X + 420, Y + 240, "oscparse")
-m.wire(tp, 1, sp6)
-m.wire(sp6, 0, sp5)
-m.wire(sp6, 2, short)  # shorter than 6 bytes: [niw/floor] counts it
-m.wire(sp5, 1, is_other)
-m.wire(is_other, 0, not_other)
-m.wire(is_other, 0, gate_other, 1)
-m.wire(not_other, 0, gate_floor, 1)
-m.wire(short, 0, is_other)
-m.wire(tp, 0, gate_floor)
-m.wire(tp, 0, gate_other)
-m.chain(rl, nr, tp)
-m.chain(gate_floor, op0, op, fl)
-m.wire(gate_other, 0, osp)
-ost = m.obj(X + 420, Y + 265, "list trim")
-oso = m.obj(X + 560, Y + 295, "s aggregator-osc")
-m.chain(osp, ost, oso)
-# the fusion: /niw/mocap/marker, the floor's contacts and the tracker's feet -> [niw/fuse]
-FX, FY = X + 620, Y + 330
-orn = m.obj(FX, FY, "route niw")
-ork = m.obj(FX, FY + 25, "route mocap contact contacts server")
-orm = m.obj(FX, FY + 55, "route marker")
-opm = m.obj(FX, FY + 85, "list prepend marker")
-opc = m.obj(FX + 160, FY + 55, "list prepend contact")
-ora = m.obj(FX + 330, FY + 55, "route alive")
-opa = m.obj(FX + 330, FY + 85, "list prepend alive")
-otr = m.obj(FX, FY + 115, "list trim")
-fu = m.obj(FX, FY + 150, "niw/fuse")
-m.text(FX + 90, FY + 150, "from the first marker on: each foot fused", 24)
-fro = m.obj(FX, FY + 185, "route left right")
-fpl = m.obj(FX, FY + 215, "list prepend left")
-fpr = m.obj(FX + 150, FY + 215, "list prepend right")
-fof = m.obj(FX, FY + 245, "oscformat -f sfffff niw foot fused")
-m.wire(ost, 0, orn)
-m.chain(orn, ork, orm, opm, otr, fu, fro, fpl, fof)
-m.wire(ork, 1, opc)
-m.wire(opc, 0, otr)
-m.wire(ork, 2, ora)
-m.wire(ora, 0, opa)
-m.wire(opa, 0, otr)
-m.wire(fro, 1, fpr)
-# a distributed floor: the data servers' tagged contacts -> [niw/merge] -> /niw/contact and
-# /niw/contacts/alive to the clients, and into the fusion
-MX2, MY2 = FX + 330, FY + 115
-mrg = m.obj(MX2, MY2, f"niw/merge {SERVERS}")
-rmg = m.obj(MX2 + 150, MY2 - 30, "r aggregator-merge")
-m.text(MX2 + 130, MY2, "the servers' contacts: one set of ids", 20)
-mro = m.obj(MX2, MY2 + 35, "route contact alive")
-mof1 = m.obj(MX2, MY2 + 65, "oscformat -f ifff niw contact")
-mof2 = m.obj(MX2 + 120, MY2 + 95, f"oscformat -f {'i' * 64} niw contacts alive, f 24")
-mpr = m.obj(MX2 + 150, MY2 + 35, "print aggregator-merge")
-m.wire(ork, 3, mrg)
-m.wire(rmg, 0, mrg)
-m.wire(mrg, 0, mro)
-m.wire(mrg, 0, otr)
-m.wire(mrg, 1, mpr)
-m.wire(mro, 0, mof1)
-m.wire(mro, 1, mof2)
-m.wire(fpr, 0, fof)
-for r in (rfs, rrt, rsq):
-    m.wire(r, 0, fl)
-m.wire(rrt, 0, ft)
-m.wire(rsq, 0, ft)
-m.wire(rtr, 0, ft)
-m.wire(rfi, 0, ft)
-# a pause of more than 1 s in the stream: whoever walks on next is tracked afresh
-lbg = m.obj(X + 480, Y + 395, "loadbang")
-gap = m.msg(X + 480, Y + 420, "gap 1")
-m.chain(lbg, gap, ft)
-m.wire(fl, 0, ft)
-m.wire(fl, 0, sfr)
-m.wire(fl, 1, sfn)
-m.wire(fl, 3, sfs)
-m.wire(ft, 0, sfe)
-m.wire(ft, 0, ro)
-m.wire(ro, 0, pl)
-m.wire(ro, 1, prr)
-m.wire(pl, 0, of)
-m.wire(prr, 0, of)
-m.wire(of, 0, ns)
-m.wire(fof, 0, ns)
-m.wire(mof1, 0, ns)
-m.wire(mof2, 0, ns)
-m.wire(ft, 0, fu)  # the tracker's feet into the fusion
-m.wire(rcl, 0, ns)
-m.wire(ft, 1, info)
-m.wire(info, 0, scl)
-m.wire(info, 1, sfst)
-m.sub(X + 520, Y + 560, "settings", settings)
-m.sub(X + 520, Y + 590, "status", status)
-m.sub(X + 520, Y + 620, "map-driver", driver)
+y += 14
+demo_toggle(m, 10, y, "<- a recorded walk (one person walks in \\, turns round and walks out \\, from niw sim floor) into the "
+            "chain: the map and the feet come alive without any other program (aggregator-demo 1|0)",
+            "aggregator-demo", 80)
+y += 50
+m.sub(10, y, "chain", ch)
+m.sub(80, y, "demo", frame_demo("data/walk.txt", "One person walks in \\, turns round in the middle "
+      "and walks out (patches/data/walk.txt: niw sim floor --script turn \\, 0.6 s to 5 s \\, "
+      "newtons rounded \\; at the frame rate the tracker expects).", "\\$0-demo-frame", rate_hz=100))
+m.sub(150, y, "settings", settings)
+m.sub(240, y, "status", status)
+m.sub(320, y, "map-driver", driver)
+m.text(10, y + 28, "the processing \\, the recording \\, ports \\, console lines \\, drawing", 80)
 
 # the pressure map with the feet and the particle cloud
-m.text(MX, MY - 50, "the pressure map (white 0 to red 250 N and more) \\, the feet (green left \\, "
-       f"red right \\, large in contact) \\, and {DOTS} particles of each foot", 42)
+caption = ("the pressure map (white 0 to red 250 N and more) \\, the feet (green left \\, "
+       f"red right \\, large in contact) \\, and {DOTS} particles of each foot")
+m.text(MX, MY - text_height(caption, 42) - 6, caption, 42)
 pressure_map_cells(m, MX, MY, C)
 for side, colour in (("left", "#00a000"), ("right", "#e00000")):
     for k in range(DOTS):

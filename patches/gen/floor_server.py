@@ -8,7 +8,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import pdtidy  # noqa: E402
 from pdpatch import (Canvas, demo_toggle, frame_demo, message_table, ports_settings,  # noqa: E402
-                     pressure_map_cells, pressure_map_driver, stream_status)  # noqa: E402
+                     pressure_map_cells, pressure_map_driver, stream_status, text_block, text_height)  # noqa: E402
 
 
 
@@ -253,10 +253,10 @@ y = message_table(m, 10, 134, [
         ("floor-server-source S", "S = 1.. : data server S of a distributed floor: /niw/server/* to the aggregator's [niw/merge] \\; 0: /niw/contact (default)"),
         ("floor-server-status bang", "one status line on the console now"),
 ], name_w=34, desc_w=46)
-m.text(10, y + 6, "The console: one line per setting \\, and frames N lost N late N badlength N "
+y = text_block(m, 10, y + 6, "The console: one line per setting \\, and frames N lost N late N badlength N "
        "nonfinite N malformed N unknown N incomplete N contacts N nextid N when a stream starts "
        "\\, every 10 s while it runs \\, and when it stops.", 84)
-y += 70
+y += 14
 demo_toggle(m, 10, y, "<- a recorded walk (two people crossing \\, from niw sim floor) into the "
             "chain: the map comes alive without any other program (floor-server-demo 1|0)", "floor-server-demo", 80)
 y += 50
@@ -270,8 +270,9 @@ m.sub(320, y, "map-driver", driver)
 m.text(10, y + 28, "the processing \\, the recording \\, ports \\, console lines \\, drawing", 80)
 
 # the pressure map: 12 x 12 sensor cells, 2 x 2 per tile, y up
-m.text(MX, MY - 50, "the pressure map: the 12 x 12 sensors (2 x 2 per tile \\, y up) \\, white 0 "
-       "to red 250 N and more \\, and the contacts with their ids", 42)
+caption = ("the pressure map: the 12 x 12 sensors (2 x 2 per tile \\, y up) \\, white 0 "
+       "to red 250 N and more \\, and the contacts with their ids")
+m.text(MX, MY - text_height(caption, 42) - 6, caption, 42)
 pressure_map_cells(m, MX, MY, C)
 for k in range(8):
     m.obj(MX + 12 * C + 20, MY + 20 * k, f"cnv 1 1 1 empty \\$0-mark-{k} empty 16 6 0 12 #0000ff #0000ff 0")

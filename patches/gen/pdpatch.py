@@ -58,8 +58,7 @@ def pressure_map_driver(s, frames):
     rfr = s.obj(200, 80, f"r {frames}")
     fs = s.obj(200, 140, "list store")
     ase = s.obj(200, 170, "array set \\$0-map")
-    s.add("#N canvas 0 50 450 250 (subpatch) 0;\n#X array \\$0-map 144 float 0;\n"
-          "#X coords 0 400 144 0 200 140 1 0 0;\n#X restore 700 440 graph;")
+    s.obj(200, 230, "table \\$0-map 144")
     td = s.obj(10, 140, "t b b b")
     m144 = s.msg(10, 200, "144")
     un = s.obj(10, 230, "until")
@@ -287,3 +286,17 @@ def demo_toggle(m, x, y, what, receive, width=50):
     pd -send "floor-server-demo 1") and what it plays, on canvas m at (x, y)."""
     m.obj(x, y, f"tgl 19 0 \\$0-demo {receive} empty 17 7 0 10 #fcfcfc #000000 #000000 0 1")
     m.text(x + 26, y, what, width)
+
+
+def text_height(text, width, font=12):
+    """The height in pixels of a comment of `text` (as written in the .pd file) wrapped at
+    `width` characters."""
+    import pdbox
+    fw, fh = pdbox.font_metrics(font)
+    return pdbox.box_rect("text", 0, 0, pdbox.display_text(pdbox.atoms(text)), width, fw, fh)[3]
+
+
+def text_block(m, x, y, text, width, font=12):
+    """A comment on m at (x, y); returns the y just below it."""
+    m.text(x, y, text, width)
+    return y + text_height(text, width, font)
