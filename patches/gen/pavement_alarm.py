@@ -8,10 +8,10 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import pdtidy  # noqa: E402
-from pdpatch import Canvas, ports_settings  # noqa: E402
+from pdpatch import Canvas, demo_toggle, event_demo, message_table, ports_settings, text_height  # noqa: E402
 
 LINES, COLS = 6, 4         # the seed's monitored area: 6 lines of tiles, 4 columns
-MX, MY, CW, CH = 640, 330, 60, 40
+MX, MY, CW, CH = 660, 190, 60, 40
 
 # ---------------------------------------------------------------- settings (subpatch)
 # where the OSC goes (the abstraction's argument 1 = port on localhost, default 9002, or
@@ -65,42 +65,107 @@ w.wire(vol, 0, dac, 1)
 warning = w
 
 # ---------------------------------------------------------------- the map driver
-v = Canvas("#N canvas 80 80 900 500 map-driver 0;")
-v.text(10, 10, "the tile of each step lights up in its level's colour (3 red \\, 2 orange \\, 1 "
-       "yellow \\, outside the lines' levels grey) and fades back to white over 3 s", 100)
-rs = v.obj(10, 60, "r \\$0-step")
-un = v.obj(10, 90, "unpack f f f f f f")
-rl = v.obj(300, 60, "r \\$0-alarm")
-pk = v.obj(10, 130, "pack f f f")  # level (the alarm comes after its step), row, col
-ix = v.obj(10, 160, f"expr $f2 * {COLS} + $f3 \\; $f1")
-mk = v.obj(10, 200, "makefilename \\$0-tile-%d")
-col = v.obj(200, 200, "sel 3 2 1")
-c3 = v.msg(200, 230, "color #e02020")
-c2 = v.msg(320, 230, "color #f09020")
-c1 = v.msg(440, 230, "color #f0e040")
-c0 = v.msg(560, 230, "color #a0a0a0")
-snd = v.obj(10, 300, "send")
-fade = v.obj(10, 330, "delay 3000")
-white = v.msg(10, 360, "color #fcfcfc")
+# Each line's tiles keep the colour of its warning level (pale); a step lights its tile in
+# the level's full colour until the next step or for 3 s, and the last LAST steps are
+# numbered squares on their tiles (a counter over the session).
+LAST = 5
+LEVEL = {3: "#e02020", 2: "#f09020", 1: "#e8d020", 0: "#a0a0a0"}       # a step's colour
+ZONE = ["#f4c4c4", "#f4c4c4", "#f8dcbc", "#f8dcbc", "#f6eebc", "#f6eebc"]  # line 1..6, pale
+v = Canvas("#N canvas 80 80 1000 640 map-driver 0;")
+v.text(10, 10, "a step lights its tile in its level's colour (3 red \\, 2 orange \\, 1 yellow \\, "
+       "outside the lines' levels grey) until the next step or for 3 s \\, then the tile goes "
+       f"back to its line's pale colour \\; the last {LAST} steps are numbered squares on their tiles", 110)
+rs = v.obj(10, 70, "r \\$0-step")
+un = v.obj(10, 100, "unpack f f f f f f")
+rl = v.obj(300, 70, "r \\$0-alarm")
+pk = v.obj(10, 140, "pack f f f")  # level (the alarm comes after its step), row, col
 v.wire(rs, 0, un)
 v.wire(un, 2, pk, 1)
 v.wire(un, 3, pk, 2)
 v.wire(rl, 0, pk, 0)
-v.wire(pk, 0, ix)
-v.wire(ix, 0, mk)
-v.wire(mk, 0, snd, 1)
-v.wire(ix, 1, col)
-for k, c in enumerate((c3, c2, c1)):
-    v.wire(col, k, c)
-v.wire(col, 3, c0)
-tc = v.obj(200, 270, "t a b")  # the colour now, the fade back in 3 s
-for c in (c3, c2, c1, c0):
-    v.wire(c, 0, tc)
-v.wire(tc, 1, fade)
-v.wire(tc, 0, snd)
-v.chain(fade, white, snd)
+ts = v.obj(10, 170, "t l l l b")
+v.wire(pk, 0, ts)
+# 1. the tile lit before goes back to its pale colour (its "name colour" is kept)
+last = v.obj(500, 200, f"list store \\$0-tile-0 {ZONE[0]}")
+restore = v.msg(500, 230, "\\; \\$1 color \\$2")
+dl = v.obj(640, 170, "delay 3000")
+v.wire(ts, 3, last)
+v.wire(ts, 3, dl)
+v.wire(dl, 0, last)
+v.wire(last, 0, restore)
+# 2. this tile in its level's colour, and its pale colour kept for later (the line's
+# pale colour is chosen first: [t l l l b] fires right to left)
+zrow = v.obj(640, 240, "unpack f f f")
+zsel = v.obj(640, 270, "sel 0 1 2 3 4")
+zcols = [v.msg(640 + 115 * (k % 3), 300 + 25 * (k // 3), f"symbol {ZONE[k]}") for k in range(6)]
+zpk = v.obj(640, 370, "pack s s")
+v.wire(ts, 2, zrow)
+v.wire(zrow, 1, zsel)
+for k in range(6):
+    v.wire(zsel, k, zcols[k])
+for c in zcols:
+    v.wire(c, 0, zpk, 1)
+v.wire(zpk, 0, last, 1)
+t2 = v.obj(10, 210, "t l l")
+uc = v.obj(200, 240, "unpack f f f")
+lvl = v.obj(200, 270, "sel 3 2 1")
+cols = [v.msg(200 + 120 * (k % 2), 300 + 25 * (k // 2), f"symbol {LEVEL[lv]}") for k, lv in enumerate((3, 2, 1, 0))]
+lit = v.obj(200, 370, "pack s s")
+light = v.msg(200, 400, "\\; \\$1 color \\$2")
+un2 = v.obj(10, 240, "unpack f f f")
+ix = v.obj(10, 270, f"expr $f1 * {COLS} + $f2")
+mk = v.obj(10, 300, "makefilename \\$0-tile-%d")
+tn = v.obj(10, 330, "t s s")
+v.wire(ts, 1, t2)
+v.wire(t2, 1, uc)
+v.wire(uc, 0, lvl)
+for k, c in enumerate(cols):
+    v.wire(lvl, k, c)
+    v.wire(c, 0, lit, 1)
+v.wire(t2, 0, un2)
+v.wire(un2, 2, ix, 1)
+v.wire(un2, 1, ix, 0)
+v.chain(ix, mk, tn)
+v.wire(tn, 1, zpk)
+v.wire(tn, 0, lit)
+v.chain(lit, light)
+# 3. the step's numbered square: slot n mod LAST, placed in its tile by the slot
+un3 = v.obj(10, 430, "unpack f f f")
+cnt = v.obj(10, 460, "f")
+inc = v.obj(50, 460, "+ 1")
+tc = v.obj(10, 490, "t f f")
+slot = v.obj(10, 520, f"mod {LAST}")
+tsl = v.obj(10, 550, "t f f")
+mks = v.obj(120, 580, "makefilename \\$0-last-%d")
+pk4 = v.obj(10, 580, "pack f f f f")
+pos = v.obj(10, 610, f"expr {MX} + $f3 * {CW} + 4 + ($f1 % 3) * 18 \\; "
+                     f"{MY} + $f2 * {CH} + 4 + int($f1 / 3) * 18 \\; $f4")
+pk3 = v.obj(10, 670, "pack f f s")
+sq = v.msg(10, 700, "vis_size 14 14 \\, pos \\$1 \\$2 \\, label \\$3")
+snd = v.obj(10, 730, "send")
+v.wire(ts, 0, un3)
+v.wire(un3, 2, pk4, 2)
+v.wire(un3, 1, pk4, 1)
+tbang = v.obj(100, 430, "bang")
+v.wire(un3, 0, tbang)
+v.wire(tbang, 0, cnt)
+v.wire(cnt, 0, inc)
+v.wire(inc, 0, cnt, 1)
+v.wire(inc, 0, tc)
+v.wire(tc, 1, pk4, 3)
+v.wire(tc, 0, slot)
+v.wire(slot, 0, tsl)
+v.wire(tsl, 1, mks)
+v.wire(mks, 0, snd, 1)
+v.wire(tsl, 0, pk4)
+v.wire(pk4, 0, pos)
+num = v.obj(200, 650, "makefilename %d")  # the label is a symbol
+v.wire(pos, 2, num)
+v.wire(num, 0, pk3, 2)
+for j in range(2):
+    v.wire(pos, j, pk3, j)
+v.chain(pk3, sq, snd)
 driver = v
-
 # ---------------------------------------------------------------- the main canvas
 m = Canvas("#N canvas 30 30 1000 720 12;")
 m.text(10, 10, "pavement-alarm.pd - the acoustically sensitive pavement (seed section 6): eight "
@@ -111,18 +176,14 @@ m.text(10, 10, "pavement-alarm.pd - the acoustically sensitive pavement (seed se
 m.text(10, 90, "Headless: pd -nogui -jack -inchannels 8 -open pavement-alarm.pd -send "
        "\"pavement-alarm-footprints DIR\" (DIR from niw sim pavement --library \\, or measured: "
        "footprints.csv and its WAVs \\, CONTRACTS.md section 3) \\, or as an abstraction "
-       "[pavement-alarm OSC-PORT]. The library's sample rate must be Pd's.", 130)
-y = 160
-for name, what in [
+       "[pavement-alarm OSC-PORT]. The library's sample rate must be Pd's.", 84)
+y = message_table(m, 10, 150, [
         ("pavement-alarm-footprints DIR", "load a footprint library (the old one stays until it is ready)"),
         ("pavement-alarm-osc HOST PORT", "where the OSC goes (default localhost 9002)"),
         ("pavement-alarm-estimator NAME", "median-of-corner-means (default) \\, median-of-corner-medians \\, ..."),
         ("pavement-alarm-status bang", "counters on the console"),
-]:
-    m.text(20, y, name)
-    m.text(320, y, "- " + what, 80)
-    y += 22
-X, Y = 10, 280
+], name_w=30, desc_w=52)
+X, Y = 10, y + 20
 adc = m.obj(X, Y, "adc~ 1 2 3 4 5 6 7 8")
 tr = m.obj(X, Y + 60, "niw/trloc~ 8")
 for k in range(8):
@@ -137,6 +198,8 @@ m.chain(re, me, tr)
 m.chain(rst, mst, tr)
 ro = m.obj(X, Y + 100, "route step alarm")
 m.wire(tr, 0, ro)
+rdm = m.obj(X + 150, Y + 70, "r \\$0-demo-event")
+m.wire(rdm, 0, ro)
 tstep = m.obj(X, Y + 130, "t a a a")
 sst = m.obj(X + 100, Y + 160, "s \\$0-step")
 ofs = m.obj(X, Y + 200, "oscformat -f ffiiif niw pavement step")
@@ -145,7 +208,7 @@ sal = m.obj(X + 380, Y + 160, "s \\$0-alarm")
 ofa = m.obj(X + 260, Y + 200, "oscformat -f i niw pavement alarm")
 ns = m.obj(X, Y + 250, "netsend -u -b")
 rosc = m.obj(X + 150, Y + 225, "r \\$0-osc")
-line = m.msg(X + 500, Y + 200, "step at \\$1 \\$2 m: tile \\$3 \\$4 \\, line \\$5 \\, score \\$6")
+line = m.msg(X + 500, Y + 200, "step at \\$1 \\$2 m: tile \\$3 \\$4 line \\$5 score \\$6")
 lvl = m.msg(X + 500, Y + 230, "alarm level \\$1")
 prn = m.obj(X + 500, Y + 260, "print pavement-alarm")
 pinfo = m.obj(X + 300, Y + 100, "print pavement-alarm")
@@ -163,20 +226,34 @@ m.wire(rosc, 0, ns)
 m.wire(line, 0, prn)
 m.wire(lvl, 0, prn)
 m.wire(tr, 1, pinfo)
-m.sub(X, Y + 300, "settings", settings)
-m.sub(X + 100, Y + 300, "warning", warning)
-m.sub(X + 200, Y + 300, "map-driver", driver)
-m.text(X, Y + 330, "settings \\, the warning sound \\, the map", 40)
+demo_toggle(m, X, Y + 300, "<- recorded footsteps (16 steps towards the boundary as "
+            "[niw/trloc~] located them in a simulated walk) into the chain: the map \\, the "
+            "console and the OSC come alive without accelerometers (pavement-alarm-demo 1|0 \\; "
+            "DSP on for the warning sound)", "pavement-alarm-demo", 80)
+m.sub(X, Y + 380, "demo", event_demo("data/pavement-steps.txt", "Footsteps as [niw/trloc~] "
+      "reports them (patches/data/pavement-steps.txt: niw sim pavement --script towards --steps "
+      "16 \\, located by niw locate).", "\\$0-demo-event"))
+m.sub(X + 70, Y + 380, "settings", settings)
+m.sub(X + 160, Y + 380, "warning", warning)
+m.sub(X + 250, Y + 380, "map-driver", driver)
+m.text(X, Y + 408, "the recording \\, settings \\, the warning sound \\, the map", 60)
 
-# the tile map: line 1 (the boundary) at the top
-m.text(MX, MY - 50, "the monitored area: 6 lines x 4 tiles \\, line 1 at the boundary (top) \\; "
-       "each step's tile lights up in its level's colour", 44)
-m.obj(MX - 4, MY - 8, f"cnv 1 {COLS * CW + 8} 4 empty empty boundary 0 -8 0 10 #202020 #202020 0")
+# the tile map: line 1 (the boundary) at the top; a dark panel under the tiles shows
+# between them as the grid
+caption = ("the monitored area: 6 lines x 4 tiles \\, line 1 at the boundary (top) \\; "
+           "each line in its warning level's colour \\, each step's tile lit \\, the last "
+           f"{LAST} steps numbered")
+m.text(MX, MY - text_height(caption, 44) - 14, caption, 44)
+m.obj(MX - 4, MY - 8, f"cnv 1 {COLS * CW + 6} {LINES * CH + 10} empty empty boundary 0 -8 0 10 #303030 #202020 0")
 for r in range(LINES):
     for c in range(COLS):
         m.obj(MX + c * CW, MY + r * CH, f"cnv 1 {CW - 2} {CH - 2} empty \\$0-tile-{r * COLS + c} empty 0 0 0 8 "
-              "#fcfcfc #404040 0")
-    m.text(MX + COLS * CW + 8, MY + r * CH + 10, f"line {r + 1}")
+              f"{ZONE[r]} #404040 0")
+    m.text(MX + COLS * CW + 8, MY + r * CH + 10, f"line {r + 1} (level {3 - r // 2})")
+for k in range(LAST):
+    m.obj(MX, MY, f"cnv 1 1 1 empty \\$0-last-{k} empty 2 7 0 10 #202020 #ffffff 0")
+m.text(MX, MY + LINES * CH + 8, "red: a step on line 1 or 2 (level 3) \\, orange: 3 or 4 (2) "
+       "\\, yellow: 5 or 6 (1) \\, grey: outside the lines", 44)
 
 path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "pavement-alarm.pd")
 with open(path, "w") as f:

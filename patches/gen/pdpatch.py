@@ -300,3 +300,48 @@ def text_block(m, x, y, text, width, font=12):
     """A comment on m at (x, y); returns the y just below it."""
     m.text(x, y, text, width)
     return y + text_height(text, width, font)
+
+
+def event_demo(path, what, send):
+    """The `demo` subpatch for recorded events: each line of `path` (beside the patch) is
+    "MS MESSAGE...": MS milliseconds after the line before, MESSAGE goes to `send`; a line
+    "MS end" starts again from the top. Plays while receiver $0-demo is non-zero."""
+    s = Canvas("#N canvas 120 120 640 470 demo 0;")
+    s.text(10, 10, f"{what} Played while the toggle on the main canvas is on \\, round and round.", 80)
+    lb = s.obj(10, 80, "loadbang")
+    rd = s.msg(10, 110, f"read -c {path}")
+    td = s.obj(10, 140, "text define \\$0-rec")
+    rdemo = s.obj(250, 80, "r \\$0-demo")
+    sel = s.obj(250, 110, "sel 0")
+    on = s.obj(330, 140, "t b b b")
+    first = s.msg(330, 170, "0")
+    stop = s.msg(250, 170, "stop")
+    idx = s.obj(10, 210, "f")
+    inc = s.obj(60, 210, "+ 1")
+    tf = s.obj(10, 240, "t f f")
+    get = s.obj(10, 270, "text get \\$0-rec")
+    spl = s.obj(10, 300, "list split 1")
+    dl = s.obj(10, 340, "delay")
+    tb = s.obj(10, 370, "t b b")
+    store = s.obj(120, 340, "list store")
+    trim = s.obj(120, 370, "list trim")
+    rend = s.obj(120, 400, "route end")
+    again = s.msg(120, 430, "0")
+    out = s.obj(220, 430, f"s {send}")
+    s.chain(lb, rd, td)
+    s.chain(rdemo, sel, stop, dl)
+    s.wire(sel, 1, on)
+    s.wire(on, 2, stop)
+    s.wire(on, 1, first)
+    s.wire(first, 0, idx, 1)
+    s.wire(on, 0, idx)
+    s.chain(idx, tf, get, spl, dl, tb)
+    s.wire(tf, 1, inc)
+    s.wire(inc, 0, idx, 1)
+    s.wire(spl, 1, store, 1)
+    s.wire(tb, 1, store)
+    s.chain(store, trim, rend, again)
+    s.wire(again, 0, idx, 1)
+    s.wire(rend, 1, out)
+    s.wire(tb, 0, idx)
+    return s

@@ -76,7 +76,7 @@ proc ::niwshots::wait {name before lastcount tries demo} {
     if {$demo ne ""} {
         # a patch with a recorded demo: play it for 2 s so the screenshot shows the map alive
         pdsend "$demo 1"
-        after 2000 [list ::niwshots::shoot $name $new $demo]
+        after 4000 [list ::niwshots::shoot $name $new $demo]
     } else {
         after 100 [list ::niwshots::shoot $name $new $demo]
     }
