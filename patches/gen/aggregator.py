@@ -108,7 +108,7 @@ for side, k in (("left", 0), ("right", 1)):
 
 # ---------------------------------------------------------------- the chain (subpatch)
 ch = Canvas("#N canvas 60 60 1240 780 chain 0;")
-X, Y = 10, 50
+X, Y = 10, 70
 ch.text(X, 10, "the chain: OSC in -> [niw/floor] -> [niw/feet] -> /niw/foot out \\; [niw/fuse] and [niw/merge] on the right \\; the recorded walk of [pd demo] comes in at [r \\$0-demo-frame]", 110)
 rl = ch.obj(X, Y, "r \\$0-listen")
 nr = ch.obj(X, Y + 30, "netreceive -u -b")
@@ -128,15 +128,15 @@ rfs = ch.obj(X + 100, Y + 300, "r aggregator-filter")
 rrt = ch.obj(X + 260, Y + 300, "r \\$0-rate")
 rsq = ch.obj(X + 360, Y + 300, "r \\$0-status-request")
 fl = ch.obj(X, Y + 330, "niw/floor")
-rdm = ch.obj(X + 520, Y + 300, "r \\$0-demo-frame")
+rdm = ch.obj(X + 100, Y + 270, "r \\$0-demo-frame")
 ch.wire(rdm, 0, fl)
 sfn = ch.obj(X + 160, Y + 360, "s \\$0-frame-number")
 sfr = ch.obj(X + 320, Y + 360, "s \\$0-frame")
 sfs = ch.obj(X + 320, Y + 385, "s \\$0-floor-status")
-rtr = ch.obj(X + 150, Y + 375, "r aggregator-tracker")
-rfi = ch.obj(X + 150, Y + 400, "r \\$0-feet-in")
+rtr = ch.obj(X + 150, Y + 385, "r aggregator-tracker")
+rfi = ch.obj(X + 310, Y + 410, "r \\$0-feet-in")
 ft = ch.obj(X, Y + 430, "niw/feet 1000 1")
-ch.text(X + 140, Y + 430, "1000 particles \\, the improved filter", 30)
+ch.text(X + 140, Y + 436, "1000 particles \\, the improved filter", 30)
 sfe = ch.obj(X, Y + 465, "s \\$0-feet")
 ro = ch.obj(X, Y + 490, "route left right")
 pl = ch.obj(X, Y + 520, "list prepend left")
@@ -194,10 +194,10 @@ MX2, MY2 = FX + 330, FY + 115
 mrg = ch.obj(MX2, MY2, f"niw/merge {SERVERS}")
 rmg = ch.obj(MX2 + 150, MY2 - 30, "r aggregator-merge")
 ch.text(MX2 + 130, MY2, "the servers' contacts: one set of ids", 20)
-mro = ch.obj(MX2, MY2 + 35, "route contact alive")
-mof1 = ch.obj(MX2, MY2 + 65, "oscformat -f ifff niw contact")
-mof2 = ch.obj(MX2 + 120, MY2 + 95, f"oscformat -f {'i' * 64} niw contacts alive, f 24")
-mpr = ch.obj(MX2 + 150, MY2 + 35, "print aggregator-merge")
+mro = ch.obj(MX2, MY2 + 55, "route contact alive")
+mof1 = ch.obj(MX2, MY2 + 85, "oscformat -f ifff niw contact")
+mof2 = ch.obj(MX2 + 120, MY2 + 115, f"oscformat -f {'i' * 64} niw contacts alive, f 24")
+mpr = ch.obj(MX2 + 150, MY2 + 55, "print aggregator-merge")
 ch.wire(ork, 3, mrg)
 ch.wire(rmg, 0, mrg)
 ch.wire(mrg, 0, mro)
@@ -266,10 +266,9 @@ y = text_block(m, 10, y + 6, "Other /niw/... packets on the same port (/niw/cont
        "[niw/fuse]).", 84)
 
 y += 14
-demo_toggle(m, 10, y, "<- a recorded walk (one person walks in \\, turns round and walks out \\, from niw sim floor) into the "
+y = demo_toggle(m, 10, y, "<- a recorded walk (one person walks in \\, turns round and walks out \\, from niw sim floor) into the "
             "chain: the map and the feet come alive without any other program (aggregator-demo 1|0)",
             "aggregator-demo", 80)
-y += 50
 m.sub(10, y, "chain", ch)
 m.sub(80, y, "demo", frame_demo("data/walk.txt", "One person walks in \\, turns round in the middle "
       "and walks out (patches/data/walk.txt: niw sim floor --script turn \\, 0.6 s to 5 s \\, "
@@ -294,4 +293,4 @@ m.text(MX, MY + SPAN + 5, "(0 \\, 0) at the bottom left \\, x to the right \\; a
 
 path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "aggregator.pd")
 with open(path, "w") as f:
-    f.write(pdtidy.tidy(m.render()))
+    f.write(pdtidy.tidy(m.render(), strict=True))

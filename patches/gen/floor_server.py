@@ -166,14 +166,14 @@ ch.wire(rt, 0, wg)
 # tagged with S (/niw/server/frame i S i N, /niw/server/contact i S i id f x f y f force,
 # /niw/server/alive i S i ids...) for the aggregator's [niw/merge]
 SX = 860
-ch.text(SX, 450, "floor-server-source S: 0 plain \\, 1.. tagged /niw/server/* for [niw/merge]", 44)
-rsrc = ch.obj(SX, 495, "r floor-server-source")
-tsrc = ch.obj(SX, 525, "t f f f f")
-tag_on = ch.obj(SX + 80, 560, "!= 0")
-plain_on = ch.obj(SX + 140, 560, "== 0")
-msrc = ch.msg(SX, 600, "contacts as data server \\$1 of a distributed floor (/niw/server/*) \\, "
+ch.text(SX, 470, "floor-server-source S: 0 plain \\, 1.. tagged /niw/server/* for [niw/merge]", 44)
+rsrc = ch.obj(SX, 515, "r floor-server-source")
+tsrc = ch.obj(SX, 545, "t f f f f")
+tag_on = ch.obj(SX + 80, 580, "!= 0")
+plain_on = ch.obj(SX + 140, 580, "== 0")
+msrc = ch.msg(SX, 620, "contacts as data server \\$1 of a distributed floor (/niw/server/*) \\, "
               "or 0: plain /niw/contact, f 50")
-psrc = ch.obj(SX, 650, "print floor-server")
+psrc = ch.obj(SX, 670, "print floor-server")
 ch.chain(rsrc, tsrc)
 ch.wire(tsrc, 3, msrc)
 ch.wire(msrc, 0, psrc)
@@ -187,7 +187,7 @@ for k, (outlet, fmt, addr) in enumerate(((0, "iifff", "niw server contact"), (1,
     sp = ch.obj(x, 560, "spigot 0")
     lp = ch.obj(x, 590, "list prepend 0")
     fmt_, width = (fmt.split(", ") + [None])[:2]
-    of = ch.obj(x, 620 + 30 * k + (20 if k == 2 else 0), f"oscformat -f {fmt_} {addr}" + (f", {width}" if width else ""))
+    of = ch.obj(x, 620 + 30 * k + (60 if k == 2 else 0), f"oscformat -f {fmt_} {addr}" + (f", {width}" if width else ""))
     ch.wire(ro, outlet, sp)
     ch.wire(tag_on, 0, sp, 1)
     ch.chain(sp, lp, of)
@@ -257,9 +257,8 @@ y = text_block(m, 10, y + 6, "The console: one line per setting \\, and frames N
        "nonfinite N malformed N unknown N incomplete N contacts N nextid N when a stream starts "
        "\\, every 10 s while it runs \\, and when it stops.", 84)
 y += 14
-demo_toggle(m, 10, y, "<- a recorded walk (two people crossing \\, from niw sim floor) into the "
+y = demo_toggle(m, 10, y, "<- a recorded walk (two people crossing \\, from niw sim floor) into the "
             "chain: the map comes alive without any other program (floor-server-demo 1|0)", "floor-server-demo", 80)
-y += 50
 m.sub(10, y, "chain", ch)
 m.sub(80, y, "demo", frame_demo("data/two-walkers.txt", "Two people crossing the floor in "
       "opposite directions (patches/data/two-walkers.txt: niw sim floor --script two-walkers "
@@ -280,4 +279,4 @@ m.text(MX, MY + 12 * C + 5, "(0 \\, 0) at the bottom left \\, x to the right \\;
 
 path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "floor-server.pd")
 with open(path, "w") as f:
-    f.write(pdtidy.tidy(m.render()))
+    f.write(pdtidy.tidy(m.render(), strict=True))

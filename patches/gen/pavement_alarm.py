@@ -8,7 +8,8 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import pdtidy  # noqa: E402
-from pdpatch import Canvas, demo_toggle, event_demo, message_table, ports_settings, text_height  # noqa: E402
+from pdpatch import (Canvas, demo_toggle, event_demo, message_table, ports_settings,  # noqa: E402
+                     text_block, text_height)
 
 LINES, COLS = 6, 4         # the seed's monitored area: 6 lines of tiles, 4 columns
 MX, MY, CW, CH = 660, 190, 60, 40
@@ -173,11 +174,11 @@ m.text(10, 10, "pavement-alarm.pd - the acoustically sensitive pavement (seed se
        "by time reversal against a footprint library) -> a warning sound whose urgency grows "
        "as the walker nears the boundary \\, /niw/pavement/step and /niw/pavement/alarm over OSC "
        "\\, and the tiles of the last steps (right).", 130)
-m.text(10, 90, "Headless: pd -nogui -jack -inchannels 8 -open pavement-alarm.pd -send "
+y = text_block(m, 10, 90, "Headless: pd -nogui -jack -inchannels 8 -open pavement-alarm.pd -send "
        "\"pavement-alarm-footprints DIR\" (DIR from niw sim pavement --library \\, or measured: "
        "footprints.csv and its WAVs \\, CONTRACTS.md section 3) \\, or as an abstraction "
        "[pavement-alarm OSC-PORT]. The library's sample rate must be Pd's.", 84)
-y = message_table(m, 10, 150, [
+y = message_table(m, 10, y + 8, [
         ("pavement-alarm-footprints DIR", "load a footprint library (the old one stays until it is ready)"),
         ("pavement-alarm-osc HOST PORT", "where the OSC goes (default localhost 9002)"),
         ("pavement-alarm-estimator NAME", "median-of-corner-means (default) \\, median-of-corner-medians \\, ..."),
@@ -203,14 +204,14 @@ m.wire(rdm, 0, ro)
 tstep = m.obj(X, Y + 130, "t a a a")
 sst = m.obj(X + 100, Y + 160, "s \\$0-step")
 ofs = m.obj(X, Y + 200, "oscformat -f ffiiif niw pavement step")
-ta = m.obj(X + 260, Y + 130, "t f f f")
-sal = m.obj(X + 380, Y + 160, "s \\$0-alarm")
-ofa = m.obj(X + 260, Y + 200, "oscformat -f i niw pavement alarm")
+ta = m.obj(X + 290, Y + 130, "t f f f")
+sal = m.obj(X + 410, Y + 160, "s \\$0-alarm")
+ofa = m.obj(X + 290, Y + 200, "oscformat -f i niw pavement alarm")
 ns = m.obj(X, Y + 250, "netsend -u -b")
 rosc = m.obj(X + 150, Y + 225, "r \\$0-osc")
-line = m.msg(X + 500, Y + 200, "step at \\$1 \\$2 m: tile \\$3 \\$4 line \\$5 score \\$6")
-lvl = m.msg(X + 500, Y + 230, "alarm level \\$1")
-prn = m.obj(X + 500, Y + 260, "print pavement-alarm")
+line = m.msg(X + 560, Y + 200, "step at \\$1 \\$2 m: tile \\$3 \\$4 line \\$5 score \\$6")
+lvl = m.msg(X + 560, Y + 230, "alarm level \\$1")
+prn = m.obj(X + 560, Y + 260, "print pavement-alarm")
 pinfo = m.obj(X + 300, Y + 100, "print pavement-alarm")
 m.wire(ro, 0, tstep)
 m.wire(tstep, 2, line)
@@ -226,24 +227,24 @@ m.wire(rosc, 0, ns)
 m.wire(line, 0, prn)
 m.wire(lvl, 0, prn)
 m.wire(tr, 1, pinfo)
-demo_toggle(m, X, Y + 300, "<- recorded footsteps (16 steps towards the boundary as "
+yd = demo_toggle(m, X, Y + 300, "<- recorded footsteps (16 steps towards the boundary as "
             "[niw/trloc~] located them in a simulated walk) into the chain: the map \\, the "
             "console and the OSC come alive without accelerometers (pavement-alarm-demo 1|0 \\; "
             "DSP on for the warning sound)", "pavement-alarm-demo", 80)
-m.sub(X, Y + 380, "demo", event_demo("data/pavement-steps.txt", "Footsteps as [niw/trloc~] "
+m.sub(X, yd, "demo", event_demo("data/pavement-steps.txt", "Footsteps as [niw/trloc~] "
       "reports them (patches/data/pavement-steps.txt: niw sim pavement --script towards --steps "
       "16 \\, located by niw locate).", "\\$0-demo-event"))
-m.sub(X + 70, Y + 380, "settings", settings)
-m.sub(X + 160, Y + 380, "warning", warning)
-m.sub(X + 250, Y + 380, "map-driver", driver)
-m.text(X, Y + 408, "the recording \\, settings \\, the warning sound \\, the map", 60)
+m.sub(X + 70, yd, "settings", settings)
+m.sub(X + 160, yd, "warning", warning)
+m.sub(X + 250, yd, "map-driver", driver)
+m.text(X, yd + 28, "the recording \\, settings \\, the warning sound \\, the map", 60)
 
 # the tile map: line 1 (the boundary) at the top; a dark panel under the tiles shows
 # between them as the grid
 caption = ("the monitored area: 6 lines x 4 tiles \\, line 1 at the boundary (top) \\; "
            "each line in its warning level's colour \\, each step's tile lit \\, the last "
            f"{LAST} steps numbered")
-m.text(MX, MY - text_height(caption, 44) - 14, caption, 44)
+m.text(MX, MY - text_height(caption, 44) - 24, caption, 44)
 m.obj(MX - 4, MY - 8, f"cnv 1 {COLS * CW + 6} {LINES * CH + 10} empty empty boundary 0 -8 0 10 #303030 #202020 0")
 for r in range(LINES):
     for c in range(COLS):
@@ -257,4 +258,4 @@ m.text(MX, MY + LINES * CH + 8, "red: a step on line 1 or 2 (level 3) \\, orange
 
 path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "pavement-alarm.pd")
 with open(path, "w") as f:
-    f.write(pdtidy.tidy(m.render()))
+    f.write(pdtidy.tidy(m.render(), strict=True))

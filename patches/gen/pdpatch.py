@@ -283,9 +283,10 @@ def frame_demo(path, what, send, rate_hz=25):
 
 def demo_toggle(m, x, y, what, receive, width=50):
     """The demo's toggle (sends $0-demo; `receive` 1/0 switches it from outside, e.g.
-    pd -send "floor-server-demo 1") and what it plays, on canvas m at (x, y)."""
+    pd -send "floor-server-demo 1") and what it plays, on canvas m at (x, y); returns the
+    y below them."""
     m.obj(x, y, f"tgl 19 0 \\$0-demo {receive} empty 17 7 0 10 #fcfcfc #000000 #000000 0 1")
-    m.text(x + 26, y, what, width)
+    return text_block(m, x + 26, y, what, width) + 12
 
 
 def text_height(text, width, font=12):

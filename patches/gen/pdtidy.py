@@ -155,13 +155,21 @@ def fit(c, recs, min_w=0, min_h=0):
     set_window(recs, c.rec, w, h)
 
 
-def tidy(text, fit_windows=True, room=0):
+def tidy(text, fit_windows=True, room=0, strict=False):
     """The patch text with every canvas settled and (fit_windows) its windows fitted;
-    room: extra pixels below the [pd reference] (for entries still to come)."""
+    room: extra pixels below the [pd reference] (for entries still to come). strict: the
+    top canvas of a patch whose drawing moves boxes to absolute positions (the maps) must
+    not be settled: raise naming the boxes that overlap instead."""
     recs = records(text)
     top = pdbox.parse(text, is_text=True)
     for c in pdbox.canvases(top):
+        before = list(recs)
+        things = c.boxes + c.labels
+        pairs = [f"{a} / {b}" for i, a in enumerate(things) for b in things[i + 1:]
+                 if strict and c is top and pdbox.overlap(a.rect, b.rect) and not pdbox.allowed(a, b)]
         settle(c, recs)
+        if strict and c is top and recs != before:
+            raise ValueError(f"[{c.path()}]: boxes overlap:\n  " + "\n  ".join(pairs[:6]))
     if fit_windows:
         top = pdbox.parse(join(recs), is_text=True)
         for c in pdbox.canvases(top):
