@@ -2,7 +2,7 @@
 # folder on the search path and sets NIW_GUI_LIST. It opens the patches listed there (one
 # "folder name" a line) in turn, waits until each window has finished drawing, saves a
 # screenshot of every window it opened (ImageMagick import; a patch with a demo, given as
-# a third word, plays it for 2 s first), writes the canvas items' boxes for the layout
+# a third word, plays it for 1.5 s first), writes the canvas items' boxes for the layout
 # check, closes the patch and goes on; at the end it writes every
 # console line of level error and every Tcl error to NIW_GUI_OUT/console.txt and quits.
 if {![info exists ::env(NIW_GUI_LIST)]} { return }
@@ -74,9 +74,9 @@ proc ::niwshots::wait {name before lastcount tries demo} {
     }
     update idletasks
     if {$demo ne ""} {
-        # a patch with a recorded demo: play it for 2 s so the screenshot shows the map alive
+        # a patch with a recorded demo: play it for 1.5 s so the screenshot shows the map alive
         pdsend "$demo 1"
-        after 4000 [list ::niwshots::shoot $name $new $demo]
+        after 1500 [list ::niwshots::shoot $name $new $demo]
     } else {
         after 100 [list ::niwshots::shoot $name $new $demo]
     }
