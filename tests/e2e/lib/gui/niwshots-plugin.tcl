@@ -2,7 +2,7 @@
 # folder on the search path and sets NIW_GUI_LIST. It opens the patches listed there (one
 # "folder name" a line) in turn, waits until each window has finished drawing, saves a
 # screenshot of every window it opened (ImageMagick import; a patch with a demo, given as
-# a third word, plays it for 1.5 s first), writes the canvas items' boxes for the layout
+# a third word, plays it for 1 s first), writes the canvas items' boxes for the layout
 # check, closes the patch and goes on; at the end it writes every
 # console line of level error and every Tcl error to NIW_GUI_OUT/console.txt and quits.
 if {![info exists ::env(NIW_GUI_LIST)]} { return }
@@ -59,26 +59,26 @@ proc ::niwshots::next {} {
     after 150 [list ::niwshots::wait $name $before -1 0 $demo]
 }
 
-# waits until the new windows exist and their item count has not changed for 150 ms
+# waits until the new windows exist and their item count has not changed for 100 ms
 proc ::niwshots::wait {name before lastcount tries demo} {
     set new {}
     foreach w [toplevels] { if {[lsearch -exact $before $w] < 0} { lappend new $w } }
     set count 0
     foreach w $new { incr count [llength [$w.c find all]] }
     if {[llength $new] == 0 || $count != $lastcount} {
-        if {$tries < 60} {
-            after 150 [list ::niwshots::wait $name $before $count [expr {$tries + 1}] $demo]
+        if {$tries < 90} {
+            after 100 [list ::niwshots::wait $name $before $count [expr {$tries + 1}] $demo]
             return
         }
         lappend ::niwshots::errors "level 1: $name: no window drew within 9 s"
     }
     update idletasks
     if {$demo ne ""} {
-        # a patch with a recorded demo: play it for 1.5 s so the screenshot shows the map alive
+        # a patch with a recorded demo: play it for 1 s so the screenshot shows the map alive
         pdsend "$demo 1"
-        after 1500 [list ::niwshots::shoot $name $new $demo]
+        after 1000 [list ::niwshots::shoot $name $new $demo]
     } else {
-        after 100 [list ::niwshots::shoot $name $new $demo]
+        after 50 [list ::niwshots::shoot $name $new $demo]
     }
 }
 
@@ -108,7 +108,7 @@ proc ::niwshots::shoot {name windows demo} {
     set top [lindex $windows 0]
     foreach w $windows { if {[string match "$name*" [wm title $w]]} { set top $w } }
     if {$top ne ""} { pdsend "$top menuclose 1" }
-    after 100 ::niwshots::next
+    after 50 ::niwshots::next
 }
 
 after 500 ::niwshots::start
