@@ -165,7 +165,7 @@ ost = ch.obj(X + 420, Y + 265, "list trim")
 oso = ch.obj(X + 560, Y + 295, "s aggregator-osc")
 ch.chain(osp, ost, oso)
 # the fusion: /niw/mocap/marker, the floor's contacts and the tracker's feet -> [niw/fuse]
-FX, FY = X + 620, Y + 330
+FX, FY = X + 600, Y + 330
 orn = ch.obj(FX, FY, "route niw")
 ork = ch.obj(FX, FY + 25, "route mocap contact contacts server")
 orm = ch.obj(FX, FY + 55, "route marker")

@@ -134,6 +134,7 @@ class Canvas:
     def __init__(self, header, parent):
         self.header, self.parent = header, parent
         self.boxes, self.labels, self.wires, self.children = [], [], [], []
+        self.points = []  # where empty IEM labels sit: part of the extent only
         self.name, self.gop, self.coords = None, False, None
         self.font = int(header[5]) if parent is None else parent.font
         self.window = (int(header[3]), int(header[4]))
@@ -183,12 +184,14 @@ def iem_label(x, y, cls, a):
     if idx is None or len(a) < idx + 5:
         return None
     label = a[idx].replace("\\$", "$")
-    if label in ("empty", "-", ""):
-        return None
     try:
         dx, dy, fs = float(a[idx + 1]), float(a[idx + 2]), float(a[idx + 4])
     except ValueError:
         return None
+    if label in ("empty", "-", ""):
+        # no text, but the GUI still places an empty label there: it counts for the
+        # canvas's extent (and its scroll bars), not for overlaps
+        return (x + dx, y + dy, x + dx, y + dy), ""
     cw = max(1, round(fs * 0.6))
     return (x + dx, y + dy - fs / 2, x + dx + cw * len(label), y + dy + fs / 2), label
 
@@ -273,8 +276,10 @@ def parse(path_or_text, is_text=False):
                 cur.boxes.append(Box("cnv" if words[0] in ("cnv", "my_canvas") else "gui", r, idx,
                                      " ".join(words[:1]), cur))
                 lab = iem_label(x, y, words[0], words[1:])
-                if lab:
+                if lab and lab[1]:
                     cur.labels.append(Box("label", lab[0], idx, lab[1], cur))
+                elif lab:
+                    cur.points.append(Box("point", lab[0], idx, "", cur))
                 continue
             if kind in ("floatatom", "symbolatom", "listbox"):
                 w = int(float(words[0])) if words else 5

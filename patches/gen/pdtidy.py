@@ -16,6 +16,7 @@ import pdbox
 
 GAP = 6  # pixels between a moved box and the one above it
 MARGIN = 24  # pixels between the boxes and the window's right and bottom edges
+SCROLLBAR = 16  # the least of it: Tk's scroll bars (15 pixels) appear when boxes reach closer
 
 
 def records(text):
@@ -144,14 +145,14 @@ def settle(c, recs):
 
 
 def fit(c, recs, min_w=0, min_h=0):
-    things = c.boxes + c.labels
+    things = c.boxes + c.labels + c.points
     if not things or c.rec is None:
         return
     w = max(max(b.rect[2] for b in things) + MARGIN, min_w)
     h = max(max(b.rect[3] for b in things) + MARGIN, min_h)
     # a smaller margin where the full one would take the window past 1280 x 800
-    w = 1280 if w > 1280 >= w - MARGIN + 8 else w
-    h = 800 if h > 800 >= h - MARGIN + 8 else h
+    w = 1280 if w > 1280 >= w - MARGIN + SCROLLBAR else w
+    h = 800 if h > 800 >= h - MARGIN + SCROLLBAR else h
     set_window(recs, c.rec, w, h)
 
 

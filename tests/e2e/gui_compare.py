@@ -1,7 +1,8 @@
 """Compares the boxes the real Pd GUI drew (the .items files tests/e2e/lib/gui/
 niwshots-plugin.tcl writes) with the rectangles patches/gen/pdbox.py computes, so the
 layout test's metrics are the GUI's: every object and message box's border within 3 pixels,
-every comment's text inside its computed rectangle (3 pixels' slack).
+every comment's text inside its computed rectangle (3 pixels' slack), and no scroll bars
+(the canvas as large as the window the file asks for).
 Usage: gui_compare.py OUT_DIR FILE.pd...   (one line per mismatch; exit 1 if any)
 """
 import os
@@ -54,6 +55,11 @@ def main(out, files):
             problems.append(f"{f}: no window titled {os.path.basename(f)}")
             continue
         top = pdbox.parse(f)
+        # the canvas as large as the file says: no scroll bars took room from it
+        size = next(k for k in windows if k.split()[0].startswith(os.path.basename(f))).split()[-2:]
+        if [int(v) for v in size] != list(top.window):
+            problems.append(f"{f}: the GUI shows a {size[0]} x {size[1]} canvas in a {top.window[0]} x "
+                            f"{top.window[1]} window: scroll bars (the boxes reach too far)")
         # the GUI tags a box's text item T and its outline TR: pair them, then match the
         # file's boxes and comments to the drawn ones by their text
         texts, outlines, comments_drawn = {}, {}, []
@@ -68,6 +74,15 @@ def main(out, files):
             elif t == "text" and len(words) > 2 and words[1:3] == ["text", "text"]:
                 comments_drawn.append((bbox, text))
         drawn_boxes = [(norm(texts[k]), outlines[k]) for k in outlines if k in texts]
+        ref = next((c for c in pdbox.canvases(top) if c.name == "reference"), None)
+        ref_items = os.path.join(out, base + "-reference.items")
+        if ref is not None and os.path.exists(ref_items):
+            head = open(ref_items).readline().split(" bbox ")[0].split()
+            if [int(v) for v in head[-2:]] != list(ref.window):
+                problems.append(f"{f}: its [pd reference] shows a {head[-2]} x {head[-1]} canvas in a "
+                                f"{ref.window[0]} x {ref.window[1]} window: scroll bars")
+        elif ref is not None:
+            problems.append(f"{f}: the GUI did not open its [pd reference]")
         boxes = [b for b in top.boxes if b.kind in ("obj", "msg")]
         comments = [b for b in top.boxes if b.kind == "text"]
         for b in boxes:

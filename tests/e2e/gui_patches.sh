@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every help and application patch opened in the real Pd GUI (pd with its Tcl GUI under
 # Xvfb), as a person would see it: one pd opens them in turn (tests/e2e/lib/gui/
-# niwshots-plugin.tcl), saves a screenshot of each window under build/gui/, and the test
+# niwshots-plugin.tcl), saves a screenshot of each window (and of each help patch's
+# [pd reference]) under build/gui/, and the test
 # fails on any error in Pd's console (Tcl errors, objects that do not create) and when the
 # boxes the GUI drew differ from the layout test's (tests/e2e/gui_compare.py). Skips with
 # one line where no X server can be started.

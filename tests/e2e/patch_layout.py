@@ -1,6 +1,7 @@
 """The layout of every help and application patch as Pd 0.53 draws it (patches/gen/pdbox.py):
 no two boxes, comments, GUI objects or labels overlap, every window (top level, subpatch,
-abstraction) is at most 1280 x 800 and holds all of its boxes; a wire that runs through a
+abstraction) is at most 1280 x 800 and holds all of its boxes with room for the scroll
+bars Tk would otherwise show; a wire that runs through a
 box it does not connect is reported (WARN). A canvas ([cnv]) may lie under what it wholly contains if it is
 drawn first (a panel); canvases may overlap each other (cells, grid lines).
 Usage: patch_layout.py FILE.pd...   (prints one line per problem; exit 1 if any)
@@ -12,6 +13,7 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 import pdbox  # noqa: E402
 
 MAX_W, MAX_H = 1280, 800
+SCROLLBAR = 16  # boxes closer than this to the right or bottom edge bring up scroll bars
 
 
 overlap, allowed = pdbox.overlap, pdbox.allowed
@@ -54,16 +56,17 @@ def check_canvas(c, where, warnings):
     if w > MAX_W or h > MAX_H:
         problems.append(f"{title}: window {w} x {h} is larger than {MAX_W} x {MAX_H}")
     things = c.boxes + c.labels
-    # a graph-on-parent subpatch shows only its own area; its window is checked on its own
-    if things:
-        x2 = max(b.rect[2] for b in things)
-        y2 = max(b.rect[3] for b in things)
-        x1 = min(b.rect[0] for b in things)
-        y1 = min(b.rect[1] for b in things)
-        if x1 < 0 or y1 < 0 or x2 > w or y2 > h:
-            far = max(things, key=lambda b: max(b.rect[2] - w, b.rect[3] - h, -b.rect[0], -b.rect[1]))
+    # the extent: boxes, labels and where empty labels sit (the GUI's scroll region)
+    extent = things + c.points
+    if extent:
+        x2 = max(b.rect[2] for b in extent)
+        y2 = max(b.rect[3] for b in extent)
+        x1 = min(b.rect[0] for b in extent)
+        y1 = min(b.rect[1] for b in extent)
+        if x1 < 0 or y1 < 0 or x2 > w - SCROLLBAR or y2 > h - SCROLLBAR:
+            far = max(extent, key=lambda b: max(b.rect[2] - w, b.rect[3] - h, -b.rect[0], -b.rect[1]))
             problems.append(f"{title}: the boxes reach {int(x1)},{int(y1)}-{int(x2)},{int(y2)}, outside the "
-                            f"{w} x {h} window (e.g. {describe(far)})")
+                            f"{w} x {h} window less its scroll bars (e.g. {describe(far)})")
     for i, a in enumerate(things):
         for b in things[i + 1:]:
             if overlap(a.rect, b.rect) and not allowed(a, b):

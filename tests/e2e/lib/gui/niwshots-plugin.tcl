@@ -2,9 +2,10 @@
 # folder on the search path and sets NIW_GUI_LIST. It opens the patches listed there (one
 # "folder name" a line) in turn, waits until each window has finished drawing, saves a
 # screenshot of every window it opened (ImageMagick import; a patch with a demo, given as
-# a third word, plays it for 1 s first), writes the canvas items' boxes for the layout
-# check, closes the patch and goes on; at the end it writes every
-# console line of level error and every Tcl error to NIW_GUI_OUT/console.txt and quits.
+# a third word, plays it for 1 s first; a help patch's [pd reference] is shot too), writes
+# the canvas items' boxes for the layout check, closes the patch and goes on; at the end it
+# writes every console line of level error and every Tcl error to NIW_GUI_OUT/console.txt
+# and quits.
 if {![info exists ::env(NIW_GUI_LIST)]} { return }
 
 namespace eval ::niwshots {
@@ -88,6 +89,10 @@ proc ::niwshots::shoot {name windows demo} {
     set k 0
     set dump [open [file join $out $base.items] w]
     foreach w $windows {
+        # Pd decides on scroll bars while a window is still being drawn and not always
+        # again once it has its size: ask as Pd does on the next resize
+        ::pdtk_canvas::pdtk_canvas_getscroll $w.c
+        update
         set shot [file join $out $base.png]
         if {$k > 0} { set shot [file join $out "$base-$k.png"] }
         if {[catch {exec import -window [wm frame $w] $shot} err]} {
@@ -104,6 +109,48 @@ proc ::niwshots::shoot {name windows demo} {
     }
     close $dump
     if {$demo ne ""} { pdsend "$demo 0" }
+    # a help patch: its [pd reference] window too (the subpatch listens to pd-reference)
+    if {[string match "*-help.pd" $name]} {
+        set before [toplevels]
+        pdsend "pd-reference vis 1"
+        after 100 [list ::niwshots::wait_reference $name $windows $before -1 0]
+        return
+    }
+    close_patch $name $windows
+}
+
+proc ::niwshots::wait_reference {name windows before lastcount tries} {
+    variable out
+    set new {}
+    foreach w [toplevels] { if {[lsearch -exact $before $w] < 0} { lappend new $w } }
+    set count 0
+    foreach w $new { incr count [llength [$w.c find all]] }
+    if {([llength $new] == 0 || $count != $lastcount) && $tries < 50} {
+        after 100 [list ::niwshots::wait_reference $name $windows $before $count [expr {$tries + 1}]]
+        return
+    }
+    if {[llength $new] == 0} {
+        lappend ::niwshots::errors "level 1: $name: its \[pd reference\] did not open"
+    } else {
+        update idletasks
+        # Pd decides on scroll bars while a window is still being drawn and not always
+        # again once it has its size: ask as Pd does on the next resize
+        ::pdtk_canvas::pdtk_canvas_getscroll [lindex $new 0].c
+        update
+        set w [lindex $new 0]
+        set dump [open [file join $out "[file rootname $name]-reference.items"] w]
+        puts $dump "window 0 [wm title $w] [winfo width $w.c] [winfo height $w.c] bbox [$w.c bbox all]"
+        close $dump
+        set shot [file join $out "[file rootname $name]-reference.png"]
+        if {[catch {exec import -window [wm frame [lindex $new 0]] $shot} err]} {
+            lappend ::niwshots::errors "level 1: $name: reference screenshot failed: $err"
+        }
+        pdsend "pd-reference vis 0"
+    }
+    close_patch $name $windows
+}
+
+proc ::niwshots::close_patch {name windows} {
     # close the patch's own window (that closes its open subpatches too)
     set top [lindex $windows 0]
     foreach w $windows { if {[string match "$name*" [wm title $w]]} { set top $w } }
