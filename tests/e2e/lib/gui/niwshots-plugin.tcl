@@ -57,18 +57,18 @@ proc ::niwshots::next {} {
     lassign $item dir name demo
     set before [toplevels]
     pdsend "pd open [enquote_path $name] [enquote_path $dir]"
-    after 150 [list ::niwshots::wait $name $before -1 0 $demo]
+    after 80 [list ::niwshots::wait $name $before -1 0 $demo]
 }
 
-# waits until the new windows exist and their item count has not changed for 100 ms
+# waits until the new windows exist and their item count has not changed for 60 ms
 proc ::niwshots::wait {name before lastcount tries demo} {
     set new {}
     foreach w [toplevels] { if {[lsearch -exact $before $w] < 0} { lappend new $w } }
     set count 0
     foreach w $new { incr count [llength [$w.c find all]] }
     if {[llength $new] == 0 || $count != $lastcount} {
-        if {$tries < 90} {
-            after 100 [list ::niwshots::wait $name $before $count [expr {$tries + 1}] $demo]
+        if {$tries < 150} {
+            after 60 [list ::niwshots::wait $name $before $count [expr {$tries + 1}] $demo]
             return
         }
         lappend ::niwshots::errors "level 1: $name: no window drew within 9 s"
@@ -125,8 +125,8 @@ proc ::niwshots::wait_reference {name windows before lastcount tries} {
     foreach w [toplevels] { if {[lsearch -exact $before $w] < 0} { lappend new $w } }
     set count 0
     foreach w $new { incr count [llength [$w.c find all]] }
-    if {([llength $new] == 0 || $count != $lastcount) && $tries < 50} {
-        after 100 [list ::niwshots::wait_reference $name $windows $before $count [expr {$tries + 1}]]
+    if {([llength $new] == 0 || $count != $lastcount) && $tries < 80} {
+        after 60 [list ::niwshots::wait_reference $name $windows $before $count [expr {$tries + 1}]]
         return
     }
     if {[llength $new] == 0} {
@@ -158,4 +158,4 @@ proc ::niwshots::close_patch {name windows} {
     after 50 ::niwshots::next
 }
 
-after 500 ::niwshots::start
+after 300 ::niwshots::start
