@@ -58,8 +58,7 @@ def pressure_map_driver(s, frames):
     rfr = s.obj(200, 80, f"r {frames}")
     fs = s.obj(200, 140, "list store")
     ase = s.obj(200, 170, "array set \\$0-map")
-    s.add("#N canvas 0 50 450 250 (subpatch) 0;\n#X array \\$0-map 144 float 0;\n"
-          "#X coords 0 400 144 0 200 140 1 0 0;\n#X restore 700 440 graph;")
+    s.obj(200, 230, "table \\$0-map 144")
     td = s.obj(10, 140, "t b b b")
     m144 = s.msg(10, 200, "144")
     un = s.obj(10, 230, "until")
@@ -231,4 +230,125 @@ def stream_status(name, objects, second, second_fields, on_stop=None):
     s.wire(lb2, 0, met)
     s.wire(met, 0, running)
     s.wire(running, 0, sst2)
+    return s
+
+
+def message_table(m, x, y, rows, name_w=34, desc_x=None, desc_w=46, font=12):
+    """A two-column table of comments on canvas m from (x, y): each row's name (wrapped at
+    name_w characters) and, at desc_x, its description (desc_w); each row starts below the
+    taller of the two. Returns the y below the table."""
+    import pdbox
+    fw, fh = pdbox.font_metrics(font)
+    desc_x = desc_x if desc_x is not None else x + name_w * fw + 12
+    for name, what in rows:
+        m.text(x, y, name, name_w)
+        m.text(desc_x, y, what, desc_w)
+        h = max(pdbox.box_rect("text", 0, 0, pdbox.display_text(pdbox.atoms(t)), w, fw, fh)[3]
+                for t, w in ((name, name_w), (what, desc_w)))
+        y += h + 3
+    return y
+
+
+def frame_demo(path, what, send, rate_hz=25):
+    """The `demo` subpatch: while receiver $0-demo is non-zero, the recorded frames in
+    `path` (a text file beside the patch, one frame of values a line) go to `send` at
+    rate_hz, looping. Reading happens when the patch opens, playing costs one [text get]
+    a frame."""
+    s = Canvas("#N canvas 120 120 620 400 demo 0;")
+    s.text(10, 10, f"{what} Played while the toggle on the main canvas is on \\, "
+           f"{rate_hz} frames a second \\, round and round.", 80)
+    lb = s.obj(10, 70, "loadbang")
+    tl = s.obj(10, 100, "t b b")
+    rd = s.msg(10, 130, f"read -c {path}")
+    td = s.obj(10, 160, "text define \\$0-rec")
+    sz = s.obj(260, 130, "text size \\$0-rec")
+    rdemo = s.obj(10, 210, "r \\$0-demo")
+    met = s.obj(10, 240, f"metro {1000 // rate_hz}")
+    cnt = s.obj(10, 270, "f")
+    inc = s.obj(60, 270, "+ 1")
+    md = s.obj(60, 300, "mod 1")
+    get = s.obj(10, 330, "text get \\$0-rec")
+    out = s.obj(10, 360, f"s {send}")
+    s.chain(lb, tl)
+    s.wire(tl, 1, rd)
+    s.wire(rd, 0, td)
+    s.wire(tl, 0, sz)
+    s.wire(sz, 0, md, 1)
+    s.chain(rdemo, met, cnt, get, out)
+    s.wire(cnt, 0, inc)
+    s.chain(inc, md)
+    s.wire(md, 0, cnt, 1)
+    return s
+
+
+def demo_toggle(m, x, y, what, receive, width=50):
+    """The demo's toggle (sends $0-demo; `receive` 1/0 switches it from outside, e.g.
+    pd -send "floor-server-demo 1") and what it plays, on canvas m at (x, y); returns the
+    y below them."""
+    m.obj(x, y, f"tgl 19 0 \\$0-demo {receive} empty 17 7 0 10 #fcfcfc #000000 #000000 0 1")
+    return text_block(m, x + 26, y, what, width) + 12
+
+
+def text_height(text, width, font=12):
+    """The height in pixels of a comment of `text` (as written in the .pd file) wrapped at
+    `width` characters."""
+    import pdbox
+    fw, fh = pdbox.font_metrics(font)
+    return pdbox.box_rect("text", 0, 0, pdbox.display_text(pdbox.atoms(text)), width, fw, fh)[3]
+
+
+def text_block(m, x, y, text, width, font=12):
+    """A comment on m at (x, y); returns the y just below it."""
+    m.text(x, y, text, width)
+    return y + text_height(text, width, font)
+
+
+def event_demo(path, what, send):
+    """The `demo` subpatch for recorded events: each line of `path` (beside the patch) is
+    "MS MESSAGE...": MS milliseconds after the line before, MESSAGE goes to `send`; a line
+    "MS end" starts again from the top. Plays while receiver $0-demo is non-zero."""
+    s = Canvas("#N canvas 120 120 640 560 demo 0;")
+    s.text(10, 10, f"{what} Played while the toggle on the main canvas is on \\, round and round.", 80)
+    lb = s.obj(10, 70, "loadbang")
+    rd = s.msg(10, 100, f"read -c {path}")
+    td = s.obj(10, 130, "text define \\$0-rec")
+    rdemo = s.obj(250, 70, "r \\$0-demo")
+    sel = s.obj(250, 100, "sel 0")
+    stop = s.msg(250, 130, "stop")
+    on = s.obj(330, 130, "t b b b")
+    first = s.msg(460, 160, "0")  # the first line: on, and after "end"
+    son = s.obj(330, 205, "s \\$0-demo-next")
+    rnext = s.obj(10, 170, "r \\$0-demo-next")
+    rrew = s.obj(460, 130, "r \\$0-demo-rewind")
+    idx = s.obj(10, 200, "f")
+    tf = s.obj(10, 230, "t f f")
+    inc = s.obj(80, 230, "+ 1")
+    get = s.obj(10, 270, "text get \\$0-rec")
+    spl = s.obj(10, 300, "list split 1")
+    dl = s.obj(150, 330, "delay")
+    tb = s.obj(150, 360, "t b b")
+    snext = s.obj(150, 400, "s \\$0-demo-next")
+    store = s.obj(10, 400, "list store")
+    trim = s.obj(10, 430, "list trim")
+    rend = s.obj(10, 460, "route end")
+    again = s.msg(10, 490, "0")
+    srew = s.obj(10, 520, "s \\$0-demo-rewind")
+    out = s.obj(120, 490, f"s {send}")
+    s.chain(lb, rd, td)
+    s.chain(rdemo, sel, stop, dl)
+    s.wire(sel, 1, on)
+    s.wire(on, 2, stop)
+    s.wire(on, 1, first)
+    s.wire(first, 0, idx, 1)
+    s.wire(on, 0, son)
+    s.wire(rnext, 0, idx)
+    s.wire(rrew, 0, first)
+    s.chain(idx, tf, get, spl, dl, tb)
+    s.wire(tf, 1, inc)
+    s.wire(inc, 0, idx, 1)
+    s.wire(spl, 1, store, 1)
+    s.wire(tb, 1, store)
+    s.wire(tb, 0, snext)
+    s.chain(store, trim, rend, again, srew)
+    s.wire(rend, 1, out)
     return s

@@ -5,6 +5,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import pdtidy  # noqa: E402
 from pdpatch import Canvas  # noqa: E402
 
 TEMPLATES = ["crouch.csv", "crouch-fast.csv", "crouch-slow.csv", "jump.csv"]
@@ -29,12 +30,12 @@ m.text(10, 160, "The three crouch templates (crouch \\, crouch-fast \\, crouch-s
 inlet = m.obj(10, 210, "inlet")
 lb = m.obj(200, 210, "loadbang")
 loads = m.msg(200, 240, " \\, ".join(f"load templates/{t}" for t in TEMPLATES) + " \\, weight auto")
-rd = m.obj(560, 240, "r weight-gestures-dtw")
+rd = m.obj(640, 240, "r weight-gestures-dtw")
 dtw = m.obj(10, 300, "niw/dtw 1 body_weight")
-info = m.obj(300, 330, "route loaded")
-pll = m.obj(300, 360, "list")
-pl = m.msg(300, 385, "template \\$1 of \\$2 samples threshold \\$3")
-pr = m.obj(300, 415, "print weight-gestures")
+info = m.obj(330, 330, "route loaded")
+pll = m.obj(330, 355, "list")
+pl = m.msg(330, 380, "template \\$1 of \\$2 samples threshold \\$3")
+pr = m.obj(330, 405, "print weight-gestures")
 rm = m.obj(10, 330, "route match")
 m.wire(lb, 0, loads)
 m.wire(loads, 0, dtw)
@@ -134,4 +135,4 @@ m.wire(po, 0, pr)
 
 path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "weight-gestures.pd")
 with open(path, "w") as f:
-    f.write(m.render())
+    f.write(pdtidy.tidy(m.render(), strict=True))
