@@ -173,12 +173,11 @@ install: all
 	install -m 755 $(NIW) $(DESTDIR)$(PREFIX)/bin/niw
 	install -m 644 $(BUILD)/firmware/*.elf $(BUILD)/firmware/*.hex $(DESTDIR)$(PREFIX)/share/niw/firmware/
 
-# A deken package: a zip of the niw/ folder, named as deken expects.
+# A deken package (mk/deken.sh): the niw/ folder with stripped objects, help, the
+# application patches and their data, and the libraries they need beyond the base system.
 DEK := $(BUILD)/niw[v$(VERSION)](Linux-amd64-32).dek
 deken: externals
-	rm -f '$(DEK)' && cd $(BUILD)/pd && zip -qr '../$(notdir $(DEK))' niw
-	cd $(BUILD) && sha256sum '$(notdir $(DEK))' > '$(notdir $(DEK)).sha256'
-	@echo "deken package: $(DEK)"
+	@mk/deken.sh $(BUILD) $(VERSION)
 
 clean:
 	rm -rf $(BUILD)

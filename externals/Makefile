@@ -4,6 +4,10 @@ lib.name = niw
 class.sources = $(sort $(filter-out niw_pd.cpp, $(wildcard *.cpp)))
 cflags = -std=c++20 -I../dsp/include -I/usr/include/eigen3
 ldlibs = $(NIW_CORE_LIB) -lsndfile -lfftw3 -lpthread
+# The deken package ships libsndfile and FFTW in niw/lib (mk/deken.sh): the objects look
+# there first. An old-style run path (DT_RPATH) also covers those libraries' own
+# dependencies (libsndfile's codecs); where niw/lib is absent the system's are used.
+ldflags = '-Wl,--disable-new-dtags,-rpath,$$ORIGIN/lib'
 datafiles = $(wildcard ../help/*-help.pd) $(wildcard ../help/*.csv) niw-meta.pd ../README.md ../LICENSE
 PDLIBBUILDER_DIR = /usr/share/pd-lib-builder
 include $(PDLIBBUILDER_DIR)/Makefile.pdlibbuilder

@@ -8,7 +8,7 @@ pkgs=(
   puredata-core puredata-dev pd-lib-builder pd-comport
   libsimavr-dev simavr gcc-avr avr-libc binutils-avr libelf-dev
   libfftw3-dev libeigen3-dev libsndfile1-dev
-  liblo-tools socat zip gnuplot-nox iproute2
+  liblo-tools socat zip patchelf gnuplot-nox iproute2
   python3-numpy python3-scipy
   jackd2 jack-tools
   guitarix-common libzita-convolver-dev

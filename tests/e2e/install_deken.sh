@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `make install` honours DESTDIR and the Pd externals path and installs the niw/ folder
-# (objects, help patches, niw-meta.pd); `make deken` makes a package Pd can install.
+# (objects, help patches, niw-meta.pd) and the niw command with its firmware.
 set -eu
 cd "$NIW_TOP"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -31,12 +31,4 @@ done
   || { echo "installed niw sim shoe failed: $(cat "$tmp/sim.log")"; exit 1; }
 [ -s "$tmp/bytes.bin" ] || { echo "installed niw sim shoe sent nothing"; exit 1; }
 
-make --no-print-directory deken >"$tmp/deken.log" 2>&1 || { cat "$tmp/deken.log"; exit 1; }
-dek=$(ls build/niw\[v*\]\(Linux-amd64-32\).dek)
-unzip -l "$dek" >"$tmp/list"
-grep -q ' niw/niw-meta.pd$' "$tmp/list" || { echo "deken package lacks niw/niw-meta.pd"; exit 1; }
-for obj in build/pd/niw/*.pd_linux; do
-  grep -q " niw/$(basename "$obj")\$" "$tmp/list" || { echo "deken package lacks $(basename "$obj")"; exit 1; }
-done
-sha256sum -c --status "$dek.sha256" 2>/dev/null || (cd build && sha256sum -c --status "$(basename "$dek").sha256")
-echo "install and deken ok: $n objects"
+echo "install ok: $n objects (the deken package: deken_fresh_home.sh)"
