@@ -72,8 +72,10 @@ struct StanceConfig {
     // walker (from which foot stands left of which) tells the labelling is mirrored: weight
     // of cos(roll direction - that heading) once the roll reaches roll_full_m.
     double heading_weight = 1.0;
-    // The same for a step's direction (from the foot's last stance, at least step_min_m).
-    double step_weight = 1.0;
+    // The same for a step's direction (from the foot's last stance, at least step_min_m); off:
+    // at 1 it measured worse on the scenario suite's tuning seeds (114 of 264 runs meeting
+    // every causal target, 120 without).
+    double step_weight = 0.0;
     double step_min_m = 0.15;
     double score_roll_m = 0.13;    // the labelling is weighed once a stance has rolled this far (heel to
                                    // forefoot: earlier the load swings out to the lateral midfoot)
