@@ -87,6 +87,16 @@ assert r["labels_from_s"] is not None and r["swapped_frames"] == r["label_frames
 assert r["swap_events"] == 1, r
 PY
 
+# the suite script: one row per run, the held-out seeds marked, bad options refused
+"$top/bench/track_scenarios.sh" --short --rates 20 --seeds "1 101" --scenarios "stand spin-90" --walkers plate \
+  --json "$work/suite.jsonl" >"$work/suite.md" 2>"$work/suite.err"
+check "track_scenarios.sh runs" test $? -eq 0
+check "track_scenarios.sh: a row per run (2 scenarios x 2 seeds)" test "$(wc -l <"$work/suite.jsonl")" -eq 4
+check "track_scenarios.sh: held-out seed marked" grep -q "| 101 (held out) |" "$work/suite.md"
+"$top/bench/track_scenarios.sh" --scenarios moonwalk >/dev/null 2>"$work/suite.err"
+rc=$?
+check "track_scenarios.sh: an unknown scenario is refused" sh -c "[ $rc -ne 0 ] && grep -q 'unknown scenario' '$work/suite.err'"
+
 # bad input: one line, non-zero exit
 bad_input() {  # NAME ARGS...: exits non-zero with one line on stderr naming the problem
   local name=$1 pattern=$2; shift 2
@@ -102,6 +112,7 @@ bad_input "--vary not a number" "--vary" --vary many
 bad_input "foot too long" "foot length" --foot-length 0.6
 bad_input "gain error too big" "gain error" --gain-error 0.9
 /usr/bin/python3 "$top/bench/track_eval.py" "$work/tp.csv" "$work/p.csv" 2>"$work/bad.err"
-check "track_eval: a frames CSV is refused in one line" sh -c "[ \$? -ne 0 ] || true; [ \$(wc -l <'$work/bad.err') -eq 1 ] && grep -q 'not a feet CSV' '$work/bad.err'"
+rc=$?
+check "track_eval: a frames CSV is refused in one line" sh -c "[ $rc -ne 0 ] && [ \$(wc -l <'$work/bad.err') -eq 1 ] && grep -q 'not a feet CSV' '$work/bad.err'"
 
 [ "$fails" -eq 0 ] || { printf '%s' "$failed_checks"; exit 1; }
