@@ -8,7 +8,7 @@ ldlibs = $(NIW_CORE_LIB) -lsndfile -lfftw3 -lpthread
 # there first. An old-style run path (DT_RPATH) also covers those libraries' own
 # dependencies (libsndfile's codecs); where niw/lib is absent the system's are used.
 ldflags = '-Wl,--disable-new-dtags,-rpath,$$ORIGIN/lib'
-datafiles = $(wildcard ../help/*-help.pd) $(wildcard ../help/*.csv) niw-meta.pd ../README.md ../LICENSE
+datafiles = $(wildcard ../help/*-help.pd) $(wildcard ../help/*.csv) $(wildcard ../help/*.wav) niw-meta.pd ../README.md ../LICENSE
 PDLIBBUILDER_DIR = /usr/share/pd-lib-builder
 include $(PDLIBBUILDER_DIR)/Makefile.pdlibbuilder
 
