@@ -8,6 +8,7 @@
 #include <numbers>
 #include <vector>
 
+#include "alloc_count.hpp"
 #include "niw/floor/geometry.hpp"
 #include "niw/sim/floor_walker.hpp"
 #include "niw/sim/plate_walker.hpp"
@@ -272,5 +273,19 @@ TEST(Scenarios, NamesRoundTripAndBadParametersAreRefused)
             p.script = FloorScript::anywhere;
             p.at = niw::sim::Pose{0, std::nan(""), 0};
         });
+    }
+}
+
+TEST(PlateWalker, FramesAllocateNothing)
+{
+    for (FloorScript s : {FloorScript::cross, FloorScript::two_walkers, FloorScript::jump, FloorScript::slide,
+                          FloorScript::random_walk}) {
+        FloorSimParams p = varied(s, WalkerModel::plate, 3, 10.0);
+        FloorSimulator sim(kFloor, p);
+        std::vector<float> frame(144);
+        sim.frame(0, frame);
+        niw::test::AllocationCounter count;
+        for (long n = 0; n < sim.frame_count(); ++n) sim.frame(n, frame);
+        EXPECT_EQ(count.allocations(), 0u) << niw::sim::script_name(s);
     }
 }
