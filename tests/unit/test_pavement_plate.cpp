@@ -2,8 +2,9 @@
 // energy is conserved without damping and falls with it; a bending wave packet reaches a
 // farther point later at the plate's group velocity; the discrete plate is reciprocal
 // (source and sensor swapped, the same signal) on an inhomogeneous slab with a joint; long
-// runs at the chosen step stay bounded; damping rises with frequency; on a homogeneous
-// rectangle it agrees with the modal simulator (pavement_slab.hpp) below its band.
+// runs at the chosen step stay bounded, and 2% beyond the limit blow up; damping rises
+// with frequency; on a homogeneous rectangle it agrees with the modal simulator
+// (pavement_slab.hpp) below its band.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -152,6 +153,24 @@ TEST(PavementPlate, LongRunsAtTheChosenStepStayBounded)
         ASSERT_TRUE(std::isfinite(v));
         EXPECT_NEAR(v / e.front(), 1.0, 5e-3);
     }
+}
+
+TEST(PavementPlate, TheStabilityLimitIsTheSchemesOwn)
+{
+    // On a homogeneous plate the bound is tight (the biharmonic's largest eigenvalue
+    // approaches Gershgorin's 64 / h^4): 2% past it the run blows up, at it the energy holds.
+    auto final_energy = [](double courant) {
+        PlateParams p = small_plate();
+        p.inhomogeneity = 0.0, p.subgrade_n_m3 = 0.0, p.joints.clear();
+        p.loss_factor = 0.0, p.support_decay_per_s = 0.0, p.courant = courant;
+        PlateGrid g(p);
+        const std::vector<double> e = energies(g, 1.0, 1.0, 20000, 20000);
+        g.step();
+        return g.energy() / e.front();
+    };
+    EXPECT_NEAR(final_energy(1.0), 1.0, 5e-3);
+    const double beyond = final_energy(1.02);
+    EXPECT_TRUE(!std::isfinite(beyond) || beyond > 1e6) << beyond;
 }
 
 TEST(PavementPlate, DampingRisesWithFrequency)

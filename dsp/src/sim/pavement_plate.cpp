@@ -80,8 +80,8 @@ PlateGrid::PlateGrid(const PlateParams& p) : p_(p)
     if (!(p.thickness_m > 0 && p.youngs_pa > 0 && p.density_kg_m3 > 0 && p.poisson >= 0 && p.poisson < 0.5 &&
           p.loss_factor >= 0 && p.support_decay_per_s >= 0 && p.subgrade_n_m3 >= 0 && p.inhomogeneity >= 0 &&
           p.inhomogeneity < 1 && p.field_scale_m > 0 && p.max_hz > 0 && p.points_per_wavelength >= 4 && p.courant > 0 &&
-          p.courant <= 1))
-        throw std::invalid_argument("plate: thickness, stiffness, density, band must be > 0, 0 <= nu < 0.5, courant in (0, 1]");
+          p.courant <= 2))
+        throw std::invalid_argument("plate: thickness, stiffness, density, band must be > 0, 0 <= nu < 0.5, courant in (0, 2]");
     const double d0 = bending_stiffness(p), m0 = p.density_kg_m3 * p.thickness_m;
     const double kappa0 = std::sqrt(d0 / m0);
     // Kirchhoff's plate holds while the bending wavelength sqrt(2 pi kappa / f) is at

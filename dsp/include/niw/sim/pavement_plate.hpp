@@ -56,7 +56,7 @@ struct PlateParams {
     // bending wavelength is still 6 thicknesses: beyond that Kirchhoff's plate is too fast).
     double max_hz = 1000.0;
     double points_per_wavelength = 8.0;  // at max_hz on the slowest part of the slab
-    double courant = 0.9;                // fraction of the stability limit used as the step
+    double courant = 0.9;                // fraction of the stability limit used as the step (> 1: unstable; for tests)
     double ring_s = 0.0;                 // how long a strike is followed; 0: 60 dB of sigma0, at most 1.2 s
 };
 
