@@ -23,7 +23,7 @@ FONT, CHAR_W = 10, 6         # the patches' font and its character width (px)
 here = os.path.dirname(os.path.abspath(__file__))
 
 # ---------------------------------------------------------------- the tile abstraction
-t = Canvas(f"#N canvas 60 60 760 640 {FONT};")
+t = Canvas(f"#N canvas 60 60 760 660 {FONT};")
 t.text(10, 10, "[floor-haptics-tile K PARENT]: tile K (0..35 \\, 6 r + c) of floor-haptics.pd \\, one copy "
        "of its [clone]. The tile's load (the sum of its four sensors) comes in every frame from the list on "
        f"PARENT-tiles. When it rises through {ON_N} N (re-armed below {OFF_N} N) an impact plays: a {FREQ_HZ} "
@@ -98,7 +98,7 @@ with open(os.path.join(here, "..", "floor-haptics-tile.pd"), "w") as f:
 # 36 [r~] in a staircase down to the right, each straight above its inlet of the
 # equaliser (a wire never passes a box); the equaliser's 36 outlets straight above the
 # inlets of [dac~] and, through it, of [writesf~].
-BAR_X, BAR_CHARS = 215, 155
+BAR_X, BAR_CHARS = 190, 155
 bar_w = BAR_CHARS * CHAR_W + 4
 
 

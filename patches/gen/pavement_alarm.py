@@ -176,7 +176,7 @@ m.text(10, 10, "pavement-alarm.pd - the acoustically sensitive pavement (seed se
        "\\, and the tiles of the last steps (right).", 130)
 y = text_block(m, 10, 90, "Headless: pd -nogui -jack -inchannels 8 -open pavement-alarm.pd -send "
        "\"pavement-alarm-footprints DIR\" (DIR from niw sim pavement --library \\, or measured: "
-       "footprints.csv and its WAVs \\, CONTRACTS.md section 3) \\, or as an abstraction "
+       "footprints.csv and its WAVs \\, docs/formats.md) \\, or as an abstraction "
        "[pavement-alarm OSC-PORT]. The library's sample rate must be Pd's.", 84)
 y = message_table(m, 10, y + 8, [
         ("pavement-alarm-footprints DIR", "load a footprint library (the old one stays until it is ready)"),

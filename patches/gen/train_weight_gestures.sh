@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Trains the shipped weight-gesture templates, patches/templates/crouch.csv and jump.csv
-# (issue 5; seed section 2.2.2): examples of each gesture from `niw sim floor` (several
+# (seed section 2.2.2): examples of each gesture from `niw sim floor` (several
 # speeds, depths, body masses and seeds; each cut from the floor's total normal force
 # with the simulator's true events, plus a little standing still on either side),
 # rejected data (walking, standing, shifting weight, standing on one foot, and the other

@@ -9,7 +9,7 @@ import pdtidy  # noqa: E402
 from pdpatch import Canvas  # noqa: E402
 
 TEMPLATES = ["crouch.csv", "crouch-fast.csv", "crouch-slow.csv", "jump.csv"]
-ZOOM = {"crouch": 2, "jump": 0.5}  # > 1 zooms in (CONTRACTS.md): a crouch zooms in
+ZOOM = {"crouch": 2, "jump": 0.5}  # > 1 zooms in (docs/formats.md): a crouch zooms in
 
 m = Canvas("#N canvas 40 40 980 760 12;")
 m.text(10, 10, "weight-gestures.pd - crouch and jump zoom (seed sections 2.1.5 and 2.2.2): the "
