@@ -1,4 +1,4 @@
-// The floor's equalisers at 48 kHz in 64-sample blocks (seed section 4, issue 7): 36
+// The floor's equalisers at 48 kHz in 64-sample blocks (seed section 4): 36
 // channels (one per tile) of the 32-band warped filter-bank equaliser (Bark-matched
 // warp), linear-phase and low-delay, as one SIMD bank and as 36 single-channel
 // equalisers (what 36 Pd objects would run); and zita-convolver (Debian

@@ -1,4 +1,4 @@
-// Localising one step by time reversal (niw/pavement/localizer.hpp; issue 6's speed
+// Localising one step by time reversal (niw/pavement/localizer.hpp; the speed
 // target: at most 2 ms on one core for 8 channels, 35 footprints, 4096-sample windows):
 // the simulated pavement's library (niw sim pavement's defaults, 8 kHz) and one step's
 // window; the correlations (8 forward FFTs, 280 band-limited cross-spectra and reduced

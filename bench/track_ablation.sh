@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Each improvement of the improved tracker measured against the faithful filter (issue 4):
+# Each improvement of the improved tracker measured against the faithful filter:
 # `niw track --improved --without NAME` switches one off. Walks from `niw sim floor`
 # (cross, diagonal, turn; sim seeds 1-3; 10 s at 20 Hz, the seed's rate; sensor noise 1% of
 # body weight, 0.57 N), tracker seed 1; the figures are the means over the nine walks of

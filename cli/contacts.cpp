@@ -1,5 +1,5 @@
 // niw contacts: force frames (CSV t,s0..s143) -> contacts with persistent ids (CSV
-// t,id,x,y,force, one row per live contact per frame; CONTRACTS.md sections 1 and 4). The
+// t,id,x,y,force, one row per live contact per frame; docs/formats.md, the floor and the command line). The
 // data server's chain is the core's: FrameFilter, compute_features, ContactTracker
 // (niw/floor/); this file is options, CSV in and CSV out.
 #include <cerrno>
@@ -27,7 +27,7 @@ namespace {
 const char kUsage[] = R"(usage: niw contacts [options] FRAMES.csv
 
 Reads force frames of the NIW floor (CSV t,s0,...,s143 in newtons, one header line;
-CONTRACTS.md section 1; `niw sim floor` writes them) and writes the contacts the data
+docs/formats.md, the floor; `niw sim floor` writes them) and writes the contacts the data
 server sees: CSV t,id,x,y,force, one row per live contact per frame, in metres and
 newtons. Each frame goes through the data server's filters (spike median, re-zero of
 unloaded sensors, low-pass, noise gate), then each tile's net force and pressure centroid

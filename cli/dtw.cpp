@@ -1,5 +1,5 @@
 // niw dtw: weight-gesture spotting on a recorded stream with the streaming SPRING matcher
-// (CONTRACTS.md section 4; issue 5; seed section 2.2.2), and niw dtw train: templates
+// (docs/formats.md, the command line; seed section 2.2.2), and niw dtw train: templates
 // and thresholds from recorded examples. The matching and training are in
 // dsp/include/niw/dtw/ (bank.hpp, training.hpp); this file reads and writes CSV.
 #include <algorithm>

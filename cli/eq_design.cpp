@@ -1,6 +1,6 @@
 // niw eq design: a tile's measured impulse response -> its compensation filter, written
 // as the compensation's own impulse response (mono WAV at the IR's rate), with the
-// corrected response's in-band deviation and the added delay printed (CONTRACTS.md
+// corrected response's in-band deviation and the added delay printed (docs/formats.md
 // section 4; seed section 4). The designs are the core's (niw/eq/compensation.hpp); this
 // file is options, files and the printout.
 #include <cmath>

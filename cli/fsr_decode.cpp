@@ -1,5 +1,5 @@
 // niw fsr decode: a shoe byte stream (file, stdin or serial device) -> CSV of frames
-// (CONTRACTS.md section 4, seed section 5.2). The decoding and calibration are the
+// (docs/formats.md, the command line; seed section 5.2). The decoding and calibration are the
 // core's (niw/fsr/decoder.hpp, calibration.hpp); this file is options, I/O and CSV.
 #include <cerrno>
 #include <cmath>
@@ -26,7 +26,7 @@ namespace {
 
 const char kUsage[] = R"(usage: niw fsr decode [options] IN
 
-Decodes the shoes' byte stream (CONTRACTS.md section 2) into CSV t,ch0,ch1,ch2,ch3, one
+Decodes the shoes' byte stream (docs/formats.md, the shoes) into CSV t,ch0,ch1,ch2,ch3, one
 row per frame (channels: left heel, left toe, right heel, right toe).
 
   IN                  a file, - for stdin, or a serial device (a tty is set raw at

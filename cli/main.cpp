@@ -1,4 +1,4 @@
-// niw: one program, git-style verbs (CONTRACTS.md section 4).
+// niw: one program, git-style verbs (docs/formats.md, the command line).
 #include <cstdio>
 #include <cstring>
 #include <exception>

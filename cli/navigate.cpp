@@ -1,6 +1,6 @@
 // niw navigate: a contacts CSV (t,id,x,y,force; `niw contacts` writes it) -> the map's pan
 // and zoom under one of the paradigms of seed section 2.1 (niw/gesture/navigate.hpp), one
-// row per input frame: t,pan_x,pan_y,zoom (CONTRACTS.md section 4).
+// row per input frame: t,pan_x,pan_y,zoom (docs/formats.md, the command line).
 #include <cerrno>
 #include <charconv>
 #include <cmath>

@@ -1,6 +1,6 @@
 // niw sim floor: people on the NIW floor -> the 144 corner sensors' force frames, as CSV
-// with ground truth, or streamed as OSC over UDP in real time (CONTRACTS.md sections 1
-// and 4; issue 3). The physics is in dsp/include/niw/sim/floor_walker.hpp.
+// with ground truth, or streamed as OSC over UDP in real time (docs/formats.md, the floor
+// and the command line). The physics is in dsp/include/niw/sim/floor_walker.hpp.
 #include <netdb.h>
 #include <sys/prctl.h>
 #include <sys/socket.h>
@@ -38,7 +38,7 @@ namespace {
 const char* const kHelp = R"(usage: niw sim floor [--script NAME] [options]
 
 Simulates people on the NIW floor (6 x 6 tiles of 0.3048 m, a force sensor under each
-tile corner: 144 sensors, CONTRACTS.md section 1) and writes the force frames the sensors
+tile corner: 144 sensors, docs/formats.md, the floor) and writes the force frames the sensors
 read, with ground truth, or streams them over UDP in real time. Each foot is a sole of
 0.26 m x 0.10 m whose pressure rolls from heel to toe; it is integrated over each tile
 (5 mm grid) and each tile's force reaches its four corners by static equilibrium.

@@ -1,7 +1,7 @@
-// niw sim pavement: the acoustically sensitive pavement simulated (issue 6; seed section
+// niw sim pavement: the acoustically sensitive pavement simulated (seed section
 // 6): a footprint library (a tap at every tile corner) and walk recordings from eight
-// accelerometers on a slab, with the steps' ground truth (CONTRACTS.md sections 3 and
-// 4). The physics is in dsp/include/niw/sim/pavement_slab.hpp, the scene in
+// accelerometers on a slab, with the steps' ground truth (docs/formats.md, the pavement and
+// the command line). The physics is in dsp/include/niw/sim/pavement_slab.hpp, the scene in
 // pavement_walk.hpp; this file is options and files.
 #include <algorithm>
 #include <cmath>
@@ -38,7 +38,7 @@ Figure 6.2 counts 32 sampling points, which no full grid of 6 lines has). Coordi
 x along the boundary 0..2.5 m, y away from it 0..3 m.
 
 Output (at least one of --library and -o):
-  --library DIR       write a footprint library (CONTRACTS.md section 3): DIR/
+  --library DIR       write a footprint library (docs/formats.md, the pavement): DIR/
                       footprints.csv (file,row,col,x,y) and one WAV per corner and take,
                       corner_ROW_COL.wav (corner_ROW_COL_tK.wav for takes K > 0): a heel
                       tap at the corner, 0.2 s in, 1 s long

@@ -1,5 +1,5 @@
 // niw sim shoe: the shoe firmware in simavr, cycle-counted, its UART bytes to stdout, a
-// file or a pseudo-terminal (CONTRACTS.md section 4; seed section 5.2, Table 5.1).
+// file or a pseudo-terminal (docs/formats.md, the command line; seed section 5.2, Table 5.1).
 #include <fcntl.h>
 #include <poll.h>
 #include <sys/ioctl.h>
@@ -42,7 +42,7 @@ divider and FSR model (Interlink 400 under the heel, 402 under the toe).
   --baud B            9600, 19200, 38400, 57600 or 115200 (seed Table 5.1); selects the
                       firmware build shoe-PROTOCOL-B.elf
   --seconds S         simulated time, S > 0 (not needed with --press)
-  --protocol P        binary (default; CONTRACTS.md section 2) or ascii (`v0 v1 v2 v3`)
+  --protocol P        binary (default; docs/formats.md, the shoes) or ascii (`v0 v1 v2 v3`)
   --profile F         `walking` (default) or a CSV t,left_heel,left_toe,right_heel,right_toe
                       (seconds, newtons; one header line; linearly interpolated, held
                       before the first and after the last row)
@@ -66,7 +66,7 @@ divider and FSR model (Interlink 400 under the heel, 402 under the toe).
   --press OUT.csv     simulate the calibration press instead of walking: each channel in
                       turn under a staircase of static forces (log-spaced from actuation
                       to within 1% of full scale of saturation), read through the
-                      firmware; writes channel,force,adc rows (CONTRACTS.md section 2).
+                      firmware; writes channel,force,adc rows (docs/formats.md, the shoes).
                       The bytes go to -o OUT only if -o is given.
   --press-points N    forces per channel on the press (default 60)
   --firmware ELF      the firmware to run (default: shoe-PROTOCOL-BAUD.elf from

@@ -1,5 +1,5 @@
 // niw sim tile: the simulated vibrotactile tile's impulse response at a load, as a mono
-// WAV (test input for niw eq design; CONTRACTS.md section 4 allows simulator verbs). The
+// WAV (test input for niw eq design; docs/formats.md, the command line allows simulator verbs). The
 // model is the core's (niw/sim/tile.hpp).
 #include <cstdio>
 #include <string>

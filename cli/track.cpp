@@ -1,5 +1,5 @@
 // niw track: force frames (CSV t,s0..s143) -> feet (CSV t,left_x,left_y,left_theta,
-// left_contact,right_x,...; CONTRACTS.md sections 1 and 4), one row per input frame, by the
+// left_contact,right_x,...; docs/formats.md, the floor and the command line), one row per input frame, by the
 // stance tracker (niw/track/stance.hpp) or the SIR particle filter of seed section 3
 // (niw/track/sir.hpp). With --truth it scores the estimate as seed Table 3.1 does
 // (track_score.cpp). This file is options, CSV in and out.
@@ -85,7 +85,7 @@ from --particles to --contact-stay below are the SIR filters' (they need one of 
   --literal-gamma     Gamma exactly as printed in the seed (see niw/track/sir.hpp)
   --inverse-distance  corner forces by the seed's inverse-distance formula instead of
                       the tile's static equilibrium
-  --improved          the improved filter, SirConfig::improved() (issue 4; niw/track/
+  --improved          the improved filter, SirConfig::improved() (niw/track/
                       sir.hpp): a walking cycle with a heel-to-toe rolling sole, a
                       likelihood on each tile's force and moments with the two loads
                       solved per particle, landings proposed where load appears, both

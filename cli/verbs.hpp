@@ -1,4 +1,4 @@
-// The niw command's verbs (CONTRACTS.md section 4). Each verb lives in its own file,
+// The niw command's verbs (docs/formats.md, the command line). Each verb lives in its own file,
 // takes argv after the verb words, returns the exit status, and prints `--help`.
 #pragma once
 

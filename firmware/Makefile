@@ -1,6 +1,6 @@
 # The shoe firmware (seed section 5.2): one ELF and one .hex per protocol and baud rate of
 # seed Table 5.1, since the rate is fixed at build time. Output in $(OUT):
-#   shoe-binary-BAUD.elf/.hex   the binary protocol (CONTRACTS.md section 2)
+#   shoe-binary-BAUD.elf/.hex   the binary protocol (docs/formats.md, the shoes)
 #   shoe-ascii-BAUD.elf/.hex    the legacy `v0 v1 v2 v3\n` lines
 OUT      ?= build
 MCU      := atmega328p

@@ -1,5 +1,5 @@
 /* The sensing shoes' firmware: four FSR channels sampled by the ATmega328P's ADC and sent
- * over the UART, binary (CONTRACTS.md section 2) or legacy ASCII (seed section 5.2).
+ * over the UART, binary (docs/formats.md, the shoes) or legacy ASCII (seed section 5.2).
  * The sample rate is bound by the UART alone: two bytes of ten bit-times per sample.
  *
  * Build-time choices: F_CPU (16 MHz), BAUD (one of seed Table 5.1), NIW_ASCII (0 binary,

@@ -1,4 +1,4 @@
-// The shoe firmware in simavr (seed section 5.2; CONTRACTS.md section 4, `niw sim shoe`):
+// The shoe firmware in simavr (seed section 5.2; docs/formats.md, the command line, `niw sim shoe`):
 // loads the real ELF, counts cycles, injects each channel's FSR voltage from a force
 // profile at the instant its conversion starts, and collects the bytes the UART sends.
 // The pin voltage comes from the physical model in niw/fsr/fsr_model.hpp.

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `niw dtw` as CONTRACTS.md section 4 states it: --help; the textbook case (X =
+# `niw dtw` as docs/formats.md, the command line states it: --help; the textbook case (X =
 # 5,12,6,10,6,5,13, Y = 11,6,9,4, threshold 15 -> rows 0,0,0,12 and 0,1,4,4); every
 # reported match against a brute-force Python reference on random signals (each cost is
 # the DTW of that subsequence, and it is the best subsequence ending in its

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `niw eq design` and `niw sim tile` as a user meets them (CONTRACTS.md section 4; issue
+# `niw eq design` and `niw sim tile` as a user meets them (docs/formats.md, the command line; issue
 # 7): --help; the simulated tile at every load of the table, designed with the default
 # method (fbe-lowdelay): the FILTER.wav is mono at the IR's rate, the corrected magnitude
 # stays within +-1.5 dB over 20-800 Hz and the added delay within 2 ms (measured +-0.92 to

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # `niw fsr decode` as a user meets it: --help, one-line errors for bad input, raw codes
 # and newtons for frames encoded here independently of the core (Python, from
-# CONTRACTS.md section 2), stdin, -o, --rate and the default rate per --baud, ASCII, a
+# docs/formats.md, the shoes), stdin, -o, --rate and the default rate per --baud, ASCII, a
 # real pty (socat) set raw, SIGINT, and a device that goes away.
 set -uo pipefail
 . "$(dirname "$0")/lib/common.sh"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# `niw sim pavement` and `niw locate` as a user meets them (issue 6; CONTRACTS.md sections
-# 3 and 4): --help; a simulated footprint library and a mixed walk (towards the boundary,
+# `niw sim pavement` and `niw locate` as a user meets them (docs/formats.md: the pavement
+# and the command line): --help; a simulated footprint library and a mixed walk (towards the boundary,
 # along it, random; 120 steps, 8 channels, sensor noise 1e-3 m/s^2); the same seed gives
 # the same bytes; the CSV; the issue's targets checked from the CSV against the truth:
 #   inside the area: line exact >= 90%, within one line 100%, tile exact >= 80%

@@ -3,7 +3,7 @@
 # serial line, [comport] reads it inside pd -nogui -nosound, and what comes out is checked
 # against the stream written into the other end: the console lines (heel strikes and toe
 # offs per foot, their peak forces) and every /niw/shoe/force packet (real UDP, oscdump).
-# The stream is a synthetic walk encoded as the firmware does (CONTRACTS.md section 2),
+# The stream is a synthetic walk encoded as the firmware does (docs/formats.md, the shoes),
 # with bounces inside the hysteresis band that a plain threshold would count as steps.
 set -u
 top=${NIW_TOP:-$(cd "$(dirname "$0")/../.." && pwd)}

@@ -2,7 +2,7 @@
 # Independent oracles written out here on purpose, so that a test does not check the
 # simulator with the simulator's own code.
 
-# The binary shoe stream (CONTRACTS.md section 2) as one sample per line,
+# The binary shoe stream (docs/formats.md, the shoes) as one sample per line,
 # "channel value parity_ok", or "bad" for a byte out of place.
 shoe_samples() {
   od -An -v -tu1 "$1" | awk '

@@ -75,7 +75,7 @@ check "bytes sent carry the truth codes" awk -F'[ ,]' 'NR == FNR { ch[NR] = $1; 
   FNR > 1 { for (c = 0; c < 4; c++) { k = 4 * (FNR - 2) + c + 1; if (ch[k] != c || v[k] != $(6 + c)) { print FNR; exit 1 } } }' \
   "$work/t.samples" "$work/t.csv"
 
-# And `niw fsr decode` reads the same frames out of them (CONTRACTS.md section 4).
+# And `niw fsr decode` reads the same frames out of them (docs/formats.md, the command line).
 "$niw" fsr decode "$work/t.bin" >"$work/t.decoded" 2>/dev/null
 check "niw fsr decode gives the truth codes" awk -F, 'NR == FNR { c[FNR] = $6 "," $7 "," $8 "," $9; n = FNR; next }
   FNR > 1 { if ($2 "," $3 "," $4 "," $5 != c[FNR]) { print FNR; exit 1 } ; m = FNR } END { exit (m == n) ? 0 : 1 }' \

@@ -43,7 +43,7 @@ assert all(math.isfinite(v) and v >= 0 for vs in rows.values() for v in vs), row
 assert rows['Average (all)'][0] < 1.6, rows['Average (all)']
 assert rows['Average (all)'][1] <= rows['Average (all)'][0] + 1e-9
 PY
-# The improvements (issue 4): --improved runs, --compare prints both tables side by side.
+# The improvements: --improved runs, --compare prints both tables side by side.
 # Measured (sim seed 1): all-frames average RMS faithful 1.29 m, improved 0.40 m (sim
 # seeds 2, 3: 1.29 / 0.35 and 1.38 / 0.36 m); with contact 0.81 / 0.29 m (0.46 and
 # 0.27 m before the exit step; sim seeds 1-6 x tracker seeds 1-4: all frames 0.46 ->

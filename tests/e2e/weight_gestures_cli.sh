@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Weight gestures end to end (issue 5; seed sections 2.1.5 and 2.2.2): sessions from
+# Weight gestures end to end (seed sections 2.1.5 and 2.2.2): sessions from
 # `niw sim floor` (the floor's total normal force, --total), matched by `niw dtw` with
 # the shipped templates patches/templates/crouch.csv and jump.csv. Crouches and jumps
 # performed faster, slower, deeper, shallower, with pauses, by lighter and heavier users

@@ -1,5 +1,5 @@
 // Floor geometry and tile equilibrium (dsp/include/niw/floor/geometry.hpp): sensor
-// positions and indices as CONTRACTS.md section 1 writes them, and the round trip point
+// positions and indices as docs/formats.md, the floor writes them, and the round trip point
 // load -> four corner forces -> net force and pressure centroid, anywhere on a tile, with
 // and without an inset; superposition of loads; features of whole frames.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The footprint library (dsp/include/niw/pavement/library.hpp; CONTRACTS.md section 3):
+// The footprint library (dsp/include/niw/pavement/library.hpp; docs/formats.md, the pavement):
 // a valid folder loads with its grid, takes and spectra; each kind of bad folder fails
 // with one line naming the file or the corner.
 #include <gtest/gtest.h>

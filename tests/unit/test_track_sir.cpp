@@ -265,7 +265,7 @@ TEST(TrackSir, DISABLED_WalkConverges)
     EXPECT_LT(std::sqrt(se / n), 0.10);
 }
 
-// --- the improvements of issue 4 (each switchable, off in the faithful defaults) -------
+// --- the improvements (each switchable, off in the faithful defaults) -------
 
 TEST(TrackSirImproved, SwitchesOffByDefaultAllOnInImproved)
 {

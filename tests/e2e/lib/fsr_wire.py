@@ -1,4 +1,4 @@
-"""The shoes' binary wire format (CONTRACTS.md section 2) for test scripts: an
+"""The shoes' binary wire format (docs/formats.md, the shoes) for test scripts: an
 independent oracle of dsp/include/niw/fsr/wire.h, standard library only."""
 
 

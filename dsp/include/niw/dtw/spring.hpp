@@ -5,7 +5,7 @@
 // per input sample, with the start position of each cell's best path: O(m) time and
 // memory per sample for a template of m samples.
 //
-// What it computes (CONTRACTS.md section 4, `niw dtw`): for every end sample e, the best
+// What it computes (docs/formats.md, gesture templates: `niw dtw`): for every end sample e, the best
 // over start samples s <= e of DTW(x[s..e], y) with local cost sum_c |x_t,c - y_i,c|
 // (dependent DTW over k channels), steps (t-1,i), (t,i-1), (t-1,i-1) of weight 1, the
 // whole template traversed. Matches are the SPRING rule's non-overlapping local optima

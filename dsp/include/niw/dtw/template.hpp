@@ -1,7 +1,7 @@
 // Reference waveforms for the weight-gesture spotter (seed section 2.2.2): a template is
 // a named sequence of k-channel samples with its acceptance threshold and its matching
 // options, validated once here so that the streaming matchers never see a bad one, and
-// read from and written to CSV (CONTRACTS.md section 4: one value per line, an optional
+// read from and written to CSV (docs/formats.md, the command line: one value per line, an optional
 // header `value`).
 //
 // Template CSV. Blank lines are skipped, fields are separated by commas and trimmed.
@@ -33,7 +33,7 @@ inline constexpr std::size_t kMaxChannels = 16;
 
 // How a stream is normalised before matching (the templates are in the same units).
 enum class Normalisation {
-    none,         // raw values: exactly CONTRACTS.md section 4
+    none,         // raw values: exactly docs/formats.md, the command line
     body_weight,  // divided by the standing weight (the template is in body weights)
     z_score,      // streaming z-normalisation of the candidate (NSPRING-style)
 };

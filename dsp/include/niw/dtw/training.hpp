@@ -22,7 +22,7 @@ namespace niw::dtw {
 using Recording = std::vector<float>;
 
 // Full DTW of a against b (both ends anchored), local cost sum_c |a_c - b_c|, steps of
-// weight 1: the cost CONTRACTS.md section 4 uses, without free ends. O(|a| |b|).
+// weight 1: the cost docs/formats.md, the command line uses, without free ends. O(|a| |b|).
 double dtw_distance(std::span<const float> a, std::span<const float> b, std::size_t channels);
 // The optimal warping path of the same, as (index in a, index in b) pairs from (0,0).
 std::vector<std::pair<std::size_t, std::size_t>> dtw_path(std::span<const float> a, std::span<const float> b,

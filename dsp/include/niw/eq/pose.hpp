@@ -68,7 +68,7 @@ struct Pose {
 };
 
 // The live estimator: one sample at a time, no allocation. Forces in corner order
-// (a, b) = 00, 01, 10, 11 (CONTRACTS.md section 1: b along x, a along y).
+// (a, b) = 00, 01, 10, 11 (docs/formats.md, the floor: b along x, a along y).
 class TilePoseEstimator {
 public:
     explicit TilePoseEstimator(const PoseConfig& c);

@@ -1,5 +1,5 @@
 // The floor's geometry and the static equilibrium of one tile (seed section 1;
-// CONTRACTS.md section 1). A tile is a rigid plate on four corner force sensors: its net
+// docs/formats.md, the floor). A tile is a rigid plate on four corner force sensors: its net
 // force is their sum and its pressure centroid their force-weighted mean position; the
 // inverse spreads a point load over the four corners with bilinear weights, the solution
 // of the (statically indeterminate) plate that reproduces force and both moments exactly.

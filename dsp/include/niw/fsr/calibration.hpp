@@ -1,5 +1,5 @@
 // ADC code -> newtons, one monotone curve per shoe channel (seed section 5.1).
-// A calibration is fitted from press measurements (`channel,force,adc` rows, CONTRACTS.md
+// A calibration is fitted from press measurements (`channel,force,adc` rows, docs/formats.md
 // section 2): isotonic regression makes the points monotone, then a monotone
 // piecewise-cubic (Fritsch-Carlson) interpolant through them is tabulated for all 1024
 // codes, so converting a sample is one table lookup. Without a file the physically based

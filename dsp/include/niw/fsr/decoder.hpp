@@ -1,4 +1,4 @@
-// Stream decoder for the sensing shoes (seed section 5.2, CONTRACTS.md section 2).
+// Stream decoder for the sensing shoes (seed section 5.2, docs/formats.md, the shoes).
 // Turns the firmware's byte stream, binary (2 bytes per sample, 8 per frame) or the
 // legacy ASCII lines, into frames of four 10-bit ADC codes. It resynchronises on the
 // next sync byte (binary) or newline (ASCII) after anything corrupt, and counts what it

@@ -1,4 +1,4 @@
-/* The shoes' binary wire format (CONTRACTS.md section 2, seed section 5.2).
+/* The shoes' binary wire format (docs/formats.md, the shoes; seed section 5.2).
  * Plain C99 so that the AVR firmware and the C++ decoder share one definition.
  *
  * One sample = two bytes:

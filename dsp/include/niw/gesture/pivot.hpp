@@ -16,7 +16,7 @@
 
 namespace niw::gesture {
 
-// One contact point of a frame (CONTRACTS.md section 1: t,id,x,y,force): a cursor.
+// One contact point of a frame (docs/formats.md, the floor: t,id,x,y,force): a cursor.
 struct Cursor {
     std::uint32_t id = 0;
     double x_m = 0.0, y_m = 0.0, force_n = 0.0;

@@ -1,4 +1,4 @@
-// Step detection on the accelerometers (issue 6; seed section 6): finds each footstep's
+// Step detection on the accelerometers (seed section 6): finds each footstep's
 // onset in the multichannel input and delivers the window around it that the
 // time-reversal localizer correlates with the footprints (niw/pavement/localizer.hpp).
 // The envelope is the channels' summed energy after a DC-blocking high-pass, smoothed

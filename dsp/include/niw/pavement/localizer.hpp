@@ -1,4 +1,4 @@
-// The time-reversal step localizer (issue 6; seed sections 6.1 and 6.3): a step's window
+// The time-reversal step localizer (seed sections 6.1 and 6.3): a step's window
 // is cross-correlated with every footprint, channel by channel (the impulse response of a
 // reverberant plate is unique to its source point, so the footprint of the nearest corner
 // correlates best: Fink's time reversal in a chaotic cavity, Ing et al., Appl. Phys. Lett.

@@ -1,4 +1,4 @@
-// WAV (and any libsndfile format) in and out for the pavement localizer (issue 6): the
+// WAV (and any libsndfile format) in and out for the pavement localizer: the
 // footprint library, the recordings to analyse and the simulator's output. Samples are
 // float, interleaved (frame f, channel c at f * channels + c).
 #pragma once

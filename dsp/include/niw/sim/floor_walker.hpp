@@ -1,4 +1,4 @@
-// The floor simulator (issue 3; seed sections 1, 2.1.5, 2.2.2 and 3.1.1): walkers on the
+// The floor simulator (seed sections 1, 2.1.5, 2.2.2 and 3.1.1): walkers on the
 // NIW floor as two feet each (gait with stance and swing, heel-to-toe roll, turning;
 // standing, one-foot stance, crouch, jump) and the force frames the 144 corner sensors
 // would read. Each foot's sole pressure is integrated over every tile it touches (a grid
@@ -290,7 +290,7 @@ public:
     ~FloorSimulator();
 
     // Computes frame n (t = n / rate): the measured values, with sensor errors, into `out`
-    // (g.sensors() values, CONTRACTS.md order). Deterministic in (seed, n); allocates nothing.
+    // (g.sensors() values, docs/formats.md order). Deterministic in (seed, n); allocates nothing.
     void frame(long n, std::span<float> out);
     double time_s(long n) const { return static_cast<double>(n) / params_.rate_hz; }
     long frame_count() const;  // frames in `seconds`

@@ -1,4 +1,4 @@
-// Simulated motion capture of the walkers' feet (for the fusion of issue 8): a heel and a
+// Simulated motion capture of the walkers' feet (for the fusion): a heel and a
 // toe marker on each shoe (ids 1 left heel, 2 left toe, 3 right heel, 4 right toe; walker
 // w adds 4 w), offset_m behind and ahead of the sole's midpoint along its heading, at
 // marker_height_m above the ground in stance and on a swing arc (up to swing_height_m more,

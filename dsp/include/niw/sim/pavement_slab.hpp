@@ -1,4 +1,4 @@
-// The pavement simulator (issue 6; seed section 6): bending waves in a slab under footsteps
+// The pavement simulator (seed section 6): bending waves in a slab under footsteps
 // and the eight accelerometers that hear them. The slab is a thin (Kirchhoff) plate,
 // rectangular with simply supported edges, whose response is the sum of its modes
 // (modal synthesis): phi_mn(x, y) = sin(m pi x / a) sin(n pi y / b), omega_mn =

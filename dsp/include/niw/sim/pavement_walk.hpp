@@ -1,4 +1,4 @@
-// The pavement simulator's scene (issue 6; seed sections 6.1-6.2): the monitored area and
+// The pavement simulator's scene (seed sections 6.1-6.2): the monitored area and
 // its tiling (seed Figure 6.2), the eight accelerometers (Figure 6.1), walkers' steps
 // towards, along and around the boundary (Figures 6.3-6.5), a tap at every tile corner
 // for the footprint library, and the recordings they make on the slab with sensor noise.

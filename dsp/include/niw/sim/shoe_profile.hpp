@@ -1,5 +1,5 @@
 // Force profiles for the shoe simulator: the newtons on each of the four FSRs over time
-// (seed section 5; channel order of CONTRACTS.md section 2). A walking gait model, a
+// (seed section 5; channel order of docs/formats.md, the shoes). A walking gait model, a
 // recorded or hand-made CSV, and the calibration press of seed section 5.1.
 // Gait shape after the usual description of the vertical load under heel and forefoot
 // (heel strike, roll to the toe, push-off; stance about 60% of a stride, the two feet

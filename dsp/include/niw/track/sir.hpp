@@ -12,7 +12,7 @@
 // zero readings (0/0) is 1 (both agree that nothing is there), negative readings count as
 // 0; the body weight F is the frame's total force.
 //
-// Improvements on the seed (issue 4) are switches in SirConfig, each off by default (the
+// Improvements on the seed are switches in SirConfig, each off by default (the
 // defaults are the faithful filter, draw for draw) and all on in SirConfig::improved():
 // 1-8 refine the seed's filter (sir.cpp); 9-13 replace its dynamics by a walking cycle,
 // its foot by a rolling sole and S by a likelihood of the tiles' forces and moments
@@ -63,7 +63,7 @@ struct SirConfig {
     double default_dt_s = 0.05;  // step of the first frame (20 Hz, as in the seed)
     std::uint64_t seed = 1;
 
-    // Improvements on the seed (issue 4), each off here and all on in improved().
+    // Improvements on the seed, each off here and all on in improved().
     // 1. Gait-aware swing: a foot in the air while the other is on the floor is drawn
     //    towards its predicted landing, step_length_m ahead of the other foot along the
     //    walker's heading (the mean of the feet's headings) and step_width_m to its own
@@ -127,7 +127,7 @@ struct SirConfig {
     //    beta does not change in a step, in place of delta.
     double contact_stay = 0.0;
 
-    // --- 9-13: the gait model and its companions (issue 4). Measured figures: `niw sim
+    // --- 9-13: the gait model and its companions. Measured figures: `niw sim
     // floor` walks, 0.57 N/sensor noise, 10 s, sim seeds 1-6 x tracker seeds 1-3 unless
     // said; RMS over the frames with a true foot in contact (Table 3.1 as `niw track`
     // scores it) and, in brackets, over the frames where a true foot carries >= 20 N on
@@ -142,7 +142,7 @@ struct SirConfig {
     // cm (diagonal) in stance and 6-9 cm in swing, labels right in every frame; the error
     // left is the first step or two of each crossing (one foot, partly beyond the edge,
     // nothing to step from: its heading and which foot it is are not seen; before the
-    // first 50 N nothing is tracked) and the turn on the spot. See the report of issue 4.
+    // first 50 N nothing is tracked) and the turn on the spot. See docs/tracking.md.
     //
     // 9. Gait model: the seed's dynamics (and gait_swing, exit_step, delta) replaced by a
     //    walking cycle. Each foot is in stance (it does not move; stance_roughen_m and
@@ -285,7 +285,7 @@ public:
     // Throws std::invalid_argument for a bad config or geometry.
     explicit SirTracker(const floor::Geometry& g, const SirConfig& c = {}, const InitialPose& init = {});
 
-    // One SIR step on a force frame at time t_s (g.sensors() values, CONTRACTS.md order).
+    // One SIR step on a force frame at time t_s (g.sensors() values, docs/formats.md order).
     // A frame of the wrong width, with a non-finite value or a time not after the last
     // frame's is skipped: the estimate stays and the status says why. Allocates nothing.
     FrameStatus update(double t_s, std::span<const float> frame) override;

@@ -37,7 +37,7 @@ bool parse_tracker(std::string_view name, TrackerKind& out);
 class FeetTracker {
 public:
     virtual ~FeetTracker() = default;
-    // One frame (g.sensors() values, CONTRACTS.md order) at time t_s; allocates nothing.
+    // One frame (g.sensors() values, docs/formats.md order) at time t_s; allocates nothing.
     virtual FrameStatus update(double t_s, std::span<const float> frame) = 0;
     virtual const Estimate& estimate() const = 0;
     // The estimate of the frame `lag` behind the last one, with what came since; smoothed()
