@@ -262,7 +262,7 @@ void WarpedFirBank::reset()
     std::fill(impl_->z.begin(), impl_->z.end(), zero);
 }
 
-void WarpedFirBank::set_taps(int channel, std::span<const double> taps)
+void WarpedFirBank::assign_taps(int channel, std::span<const double> taps, std::size_t ramp_len)
 {
     Impl& d = *impl_;
     if (channel < 0 || channel >= channels_) throw std::invalid_argument("no such channel");
@@ -272,29 +272,24 @@ void WarpedFirBank::set_taps(int channel, std::span<const double> taps)
     for (std::size_t k = 0; k < d.taps; ++k) {
         const float t = static_cast<float>(k < taps.size() ? taps[k] : 0.0);
         d.target[k * G + g][l] = t;
-        if (d.ramp_len) {
-            d.step[k * G + g][l] = ramp_step(d.cur[k * G + g][l], t, static_cast<double>(d.ramp_len));
+        if (ramp_len) {
+            d.step[k * G + g][l] = ramp_step(d.cur[k * G + g][l], t, static_cast<double>(ramp_len));
         } else {
             d.step[k * G + g][l] = 0.0f;
             d.cur[k * G + g][l] = t;
         }
     }
-    d.left[g][l] = static_cast<float>(d.ramp_len);
+    d.left[g][l] = static_cast<float>(ramp_len);
+}
+
+void WarpedFirBank::set_taps(int channel, std::span<const double> taps)
+{
+    assign_taps(channel, taps, impl_->ramp_len);
 }
 
 void WarpedFirBank::set_taps_now(int channel, std::span<const double> taps)
 {
-    Impl& d = *impl_;
-    if (channel < 0 || channel >= channels_) throw std::invalid_argument("no such channel");
-    check_taps(taps, d.taps);
-    const std::size_t G = static_cast<std::size_t>(d.groups);
-    const std::size_t g = static_cast<std::size_t>(channel) / 4, l = static_cast<std::size_t>(channel) % 4;
-    for (std::size_t k = 0; k < d.taps; ++k) {
-        const float t = static_cast<float>(k < taps.size() ? taps[k] : 0.0);
-        d.target[k * G + g][l] = d.cur[k * G + g][l] = t;
-        d.step[k * G + g][l] = 0.0f;
-    }
-    d.left[g][l] = 0.0f;
+    assign_taps(channel, taps, 0);
 }
 
 bool WarpedFirBank::ramping() const

@@ -75,6 +75,8 @@ public:
     int channels() const { return channels_; }
 
 private:
+    // A channel's new taps, reached over ramp_len samples (0: at once).
+    void assign_taps(int channel, std::span<const double> taps, std::size_t ramp_len);
     struct Impl;
     Impl* impl_;
     int channels_;
