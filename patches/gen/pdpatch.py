@@ -88,13 +88,16 @@ def pressure_map_driver(s, frames):
     return tick
 
 
+LABEL_W = 24  # characters: the width of the settings' console labels
+
+
 def ports_settings(name, listen_default, listen_what, connections):
     """The `settings` subpatch of a server patch NAME.pd: the UDP port it listens on
     (abstraction argument 1 or listen_default, None: none; receiver NAME-listen) -> $0-listen, the
     [netsend] targets in `connections` as (argument, default port, receiver, send name,
     label) -> connect/disconnect to the send name, and NAME-rate -> $0-rate. Every change
     prints one line on [print NAME]."""
-    s = Canvas("#N canvas 80 80 900 560 settings 0;")
+    s = Canvas("#N canvas 80 80 960 600 settings 0;")
     s.text(10, 10, "ports: the abstraction's arguments (0 or none = the default) \\, then the "
            f"{name}-* receivers. Each change prints one line.", 100)
     lb = s.obj(10, 50, "loadbang")
@@ -108,8 +111,9 @@ def ports_settings(name, listen_default, listen_what, connections):
         rl = s.obj(80, 170, f"r {name}-listen")
         ml = s.msg(10, 210, "listen \\$1")
         sl = s.obj(10, 240, "s \\$0-listen")
-        pl = s.msg(120, 210, f"listening on port \\$1 for {listen_what}")
-    pr = s.obj(120, 500, f"print {name}")
+        # the labels wrap at LABEL_W characters: the connection columns clear them
+        pl = s.msg(120, 210, f"listening on port \\$1 for {listen_what}, f {LABEL_W}")
+    pr = s.obj(120, 540, f"print {name}")
     s.wire(lb, 0, tb)
     if listens:
         s.wire(tb, n - 1, a1)
@@ -122,7 +126,7 @@ def ports_settings(name, listen_default, listen_what, connections):
     for k, (argn, default_port, receiver, send, label) in enumerate(connections):
         # the abstraction argument or the default port on localhost, and a receiver
         # HOST PORT that reconnects (disconnect first)
-        x = 300 * (k + 1)
+        x = 300 + 330 * k
         a = s.obj(x, 120, f"f \\${argn}")
         z = s.obj(x, 145, "sel 0")
         d = s.msg(x, 170, f"{default_port}")
@@ -130,10 +134,12 @@ def ports_settings(name, listen_default, listen_what, connections):
         r = s.obj(x + 110, 195, f"r {receiver}")
         lst = s.obj(x, 225, "list")
         t = s.obj(x, 250, "t a a b")
-        c = s.msg(x, 310, "connect \\$1 \\$2")
+        # [t a a b]'s outlets fan out left to right: connect below, disconnect and the
+        # label to the right, the [s] low enough for the labels' wires to [print] to pass
+        c = s.msg(x, 290, "connect \\$1 \\$2")
         disc = s.msg(x + 120, 280, "disconnect")
-        p = s.msg(x + 40, 340, f"{label} to \\$1:\\$2")
-        out = s.obj(x, 400, f"s {send}")
+        p = s.msg(x + 120, 310, f"{label} to \\$1:\\$2, f {LABEL_W}")
+        out = s.obj(x, 420, f"s {send}")
         s.wire(tb, n - 1 - int(listens) - k, a)
         s.chain(a, z, d, m, lst, t)
         s.wire(z, 1, m)
