@@ -165,7 +165,7 @@ def stream_status(name, objects, second, second_fields, on_stop=None):
     starts, every 10 s while it runs, and when it stops (no frame on $0-frame-number for
     1 s). Both objects get `status` from $0-status-request. on_stop: a message box sent
     when a stream stops."""
-    s = Canvas("#N canvas 80 80 1000 560 status 0;")
+    s = Canvas("#N canvas 80 80 1040 800 status 0;")
     s.text(10, 10, f"one console line from the counters of {objects}: on "
            f"{name}-status \\, when a stream starts \\, every 10 s while it runs \\, and when "
            "it stops (no frame for 1 s)", 120)
@@ -182,7 +182,7 @@ def stream_status(name, objects, second, second_fields, on_stop=None):
     fields = floor_fields + second_fields
     pk = s.obj(10, 290, "pack" + " f" * len(fields))
     line = s.msg(10, 320, " ".join(f"{f} \\${k + 1}" for k, f in enumerate(fields)))
-    pr = s.obj(10, 500, f"print {name}")
+    pr = s.obj(10, 740, f"print {name}")
     s.wire(rs, 0, st)
     s.wire(st, 1, ms)
     s.wire(ms, 0, sst)
@@ -195,24 +195,25 @@ def stream_status(name, objects, second, second_fields, on_stop=None):
     for k in range(len(second_fields)):
         s.wire(route_c, k, pk, len(floor_fields) + k)
     s.chain(ff, pk, line, pr)
-    # stream start / stop / every 10 s
-    rn = s.obj(500, 60, "r \\$0-frame-number")
-    tn = s.obj(500, 90, "t b b")
-    dl = s.obj(500, 120, "delay 1000")
-    sp = s.obj(600, 120, "spigot 1")
-    tstart = s.obj(600, 150, "t b b")
-    m0 = s.msg(600, 400, "0")
-    mstart = s.msg(660, 400, "stream started")
-    tstop = s.obj(500, 150, "t b b b")
-    m1 = s.msg(520, 430, "1")
-    mstop = s.msg(450, 400, "stream stopped")
-    status_now = s.obj(360, 60, f"s {name}-status")
-    met = s.obj(800, 60, "metro 10000")
-    lb2 = s.obj(800, 30, "loadbang")
-    running = s.obj(800, 90, "spigot 0")
-    m1b = s.msg(880, 60, "1")
-    m0b = s.msg(920, 60, "0")
-    sst2 = s.obj(800, 120, f"s {name}-status")
+    # stream start / stop / every 10 s, below the routes: the feedback messages into the
+    # spigots' right inlets sit right of the [t] boxes, the console lines low, near [print]
+    rn = s.obj(500, 330, "r \\$0-frame-number")
+    tn = s.obj(500, 360, "t b b")
+    dl = s.obj(500, 390, "delay 1000")
+    sp = s.obj(600, 390, "spigot 1")
+    tstart = s.obj(600, 420, "t b b")
+    m0 = s.msg(650, 450, "0")
+    mstart = s.msg(660, 670, "stream started")
+    tstop = s.obj(500, 420, "t b b b")
+    m1 = s.msg(690, 450, "1")
+    mstop = s.msg(450, 670, "stream stopped")
+    status_now = s.obj(360, 470, f"s {name}-status")
+    met = s.obj(800, 330, "metro 10000")
+    lb2 = s.obj(800, 300, "loadbang")
+    running = s.obj(800, 360, "spigot 0")
+    m1b = s.msg(920, 420, "1")
+    m0b = s.msg(880, 520, "0")
+    sst2 = s.obj(800, 600, f"s {name}-status")
     s.wire(rn, 0, tn)
     s.wire(tn, 0, dl)
     s.wire(tn, 1, sp)
@@ -225,7 +226,7 @@ def stream_status(name, objects, second, second_fields, on_stop=None):
     s.wire(dl, 0, tstop)
     s.wire(tstop, 2, mstop)
     if on_stop:
-        s.wire(tstop, 2, s.msg(330, 430, on_stop))
+        s.wire(tstop, 2, s.msg(780, 670, on_stop))
     s.wire(tstop, 1, status_now)
     s.wire(tstop, 0, m1)
     s.wire(tstop, 0, m0b)
