@@ -38,9 +38,10 @@ s.text(10, 10, "20 times a second the latest filtered frame colours the 144 cell
 tick = pressure_map_driver(s, "\\$0-frame")
 # the feet: the latest estimate of each, drawn on the tick
 FX = 420
-rfe = s.obj(FX, 80, "r \\$0-feet")
-rfe_route = s.obj(FX, 110, "route left right")
-tick_feet = s.obj(FX + 200, 80, "t b b")
+# the tick's wire reaches [t b b] below [r $0-frame], the estimates come from the right
+rfe = s.obj(FX + 120, 80, "r \\$0-feet")
+rfe_route = s.obj(FX + 120, 110, "route left right")
+tick_feet = s.obj(FX, 110, "t b b")
 s.wire(tick, 0, tick_feet)
 s.wire(rfe, 0, rfe_route)
 for side, k in (("left", 0), ("right", 1)):
@@ -63,11 +64,12 @@ for side, k in (("left", 0), ("right", 1)):
 # the cloud: every second tick ask [niw/feet] for DOTS particles per foot; each pair of
 # the answer moves one dot $0-dot-SIDE-K
 CX, CY = 20, 462
-half = s.obj(CX, CY, "f")
-alt = s.obj(CX + 40, CY, "== 0")
-sel = s.obj(CX, CY + 30, "sel 1")
-ask = s.msg(CX, CY + 60, f"cloud {DOTS}")
-sfe = s.obj(CX, CY + 90, "s \\$0-feet-in")
+# (the halving near the tick, between the frame's and the feet's columns)
+half = s.obj(340, 140, "f")
+alt = s.obj(380, 140, "== 0")
+sel = s.obj(340, 170, "sel 1")
+ask = s.msg(340, 200, f"cloud {DOTS}")
+sfe = s.obj(300, 260, "s \\$0-feet-in")
 s.wire(tick, 0, half)
 s.wire(half, 0, alt)
 s.wire(alt, 0, half, 1)
