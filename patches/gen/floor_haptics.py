@@ -137,7 +137,7 @@ r_stop = rec.msg(10, 130, "stop")
 r_tba = rec.obj(120, 120, "t b a")
 r_open = rec.obj(170, 150, "list prepend open -bytes 4")
 r_trim = rec.obj(170, 180, "list trim")
-r_start = rec.msg(120, 210, "start")
+r_start = rec.msg(60, 180, "start")  # left of [list trim]'s wire to the outlet
 r_out = rec.obj(10, 250, "outlet")
 rec.chain(r_r, r_route, r_stop, r_out)
 rec.wire(r_route, 1, r_tba)
