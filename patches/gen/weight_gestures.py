@@ -28,13 +28,14 @@ m.text(10, 160, "The three crouch templates (crouch \\, crouch-fast \\, crouch-s
        "crouch and is dropped.", 130)
 
 inlet = m.obj(10, 210, "inlet")
-lb = m.obj(200, 210, "loadbang")
+lb = m.obj(230, 210, "loadbang")
 loads = m.msg(200, 240, " \\, ".join(f"load templates/{t}" for t in TEMPLATES) + " \\, weight auto")
-rd = m.obj(640, 240, "r weight-gestures-dtw")
+rd = m.obj(60, 210, "r weight-gestures-dtw")  # beside the inlet: its wire clears the loads
 dtw = m.obj(10, 300, "niw/dtw 1 body_weight")
 info = m.obj(330, 330, "route loaded")
-pll = m.obj(330, 355, "list")
-pl = m.msg(330, 380, "template \\$1 of \\$2 samples threshold \\$3")
+# the template lines to the right: [route loaded]'s right outlet has a clear wire to [print]
+pll = m.obj(440, 355, "list")
+pl = m.msg(440, 380, "template \\$1 of \\$2 samples threshold \\$3")
 pr = m.obj(330, 405, "print weight-gestures")
 rm = m.obj(10, 330, "route match")
 m.wire(lb, 0, loads)
@@ -54,7 +55,7 @@ NAMES = [t[:-4] for t in TEMPLATES]
 route = m.obj(10, 360, "route " + " ".join(NAMES))
 m.wire(rm, 0, route)
 outl = m.obj(10, 730, "outlet")
-osc = m.obj(560, 730, "netsend -u -b")
+osc = m.obj(720, 730, "netsend -u -b")  # left of [oscformat ... zoom], right of [oscformat ... gesture]
 og = m.obj(520, 690, "oscformat -f sf niw gesture")
 oz = m.obj(760, 690, "oscformat -f f niw nav zoom")
 pline = m.msg(520, 600, "\\$1 cost \\$2 zoom \\$3")
