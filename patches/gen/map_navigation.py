@@ -160,7 +160,7 @@ pa = ch.obj(X + 150, Y + 200, "list prepend alive")
 rzm = ch.obj(X + 300, Y + 170, "route zoom")
 pz = ch.obj(X + 300, Y + 200, "list prepend zoom")
 t1 = ch.obj(X, Y + 230, "list trim")
-rdm = ch.obj(X + 450, Y + 170, "r \\$0-demo-event")
+rdm = ch.obj(X + 450, Y + 200, "r \\$0-demo-event")  # on the row above [list trim]: its wire passes under the others
 ch.wire(rdm, 0, t1)
 ch.chain(rl, nr, op, lt, rn, rk, pc, t1)
 ch.wire(rk, 1, ra)
@@ -211,7 +211,7 @@ ch.wire(rout, 0, ns)
 # the pivot on the console
 rpv = ch.obj(X + 330, Y + 325, "route pivot release")
 mpv = ch.msg(X + 330, Y + 360, "pivot set: contact \\$1 at \\$2 \\$3")
-mrl = ch.msg(X + 500, Y + 390, "pivot released")
+mrl = ch.msg(X + 560, Y + 360, "pivot released")  # beside the pivot line, clear of its wire
 prn = ch.obj(X + 330, Y + 420, "print map-navigation")
 ch.wire(nav, 1, rpv)
 ch.wire(rpv, 0, mpv)
