@@ -63,10 +63,11 @@ for k, (name, factor) in enumerate(ZOOM.items()):
     x = 10 + 250 * k
     # cost start end: kept, then the start is compared with the last accepted end
     tl = m.obj(x, 400, "t b l")
-    up = m.obj(x + 60, 430, "unpack f f f")
-    cost = m.obj(x + 60, 520, "f")
+    # [unpack] right of [expr $f1 > $f2]: its wires down to [f]s clear it
+    up = m.obj(x + 110, 430, "unpack f f f")
+    cost = m.obj(x + 110, 530, "f")
     start = m.obj(x, 460, "f")
-    end = m.obj(x + 130, 520, "f")
+    end = m.obj(x + 170, 490, "f")
     newer = m.obj(x, 490, "expr $f1 > $f2")
     minus1 = m.msg(x + 130, 460, "-1")
     sel = m.obj(x, 520, "sel 1")
