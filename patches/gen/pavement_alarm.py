@@ -39,8 +39,8 @@ w.text(10, 10, "each alarm sets the warning for 2 s: level 1 a low beep every 0.
 ra = w.obj(10, 70, "r \\$0-alarm")
 tl = w.obj(10, 100, "t f f f")
 per = w.obj(10, 140, "expr if($f1 == 3 \\, 150 \\, if($f1 == 2 \\, 400 \\, 800))")
-fr = w.obj(250, 140, "expr if($f1 == 3 \\, 1320 \\, if($f1 == 2 \\, 880 \\, 587))")
-on = w.obj(450, 140, "!= 0")
+fr = w.obj(350, 140, "expr if($f1 == 3 \\, 1320 \\, if($f1 == 2 \\, 880 \\, 587))")
+on = w.obj(700, 140, "!= 0")  # the three in one row, each right of the one before: [t f f f]'s wires clear
 met = w.obj(10, 200, "metro 800")
 stop = w.obj(450, 200, "delay 2000")
 zero = w.msg(450, 230, "0")
