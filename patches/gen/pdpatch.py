@@ -64,14 +64,15 @@ def pressure_map_driver(s, frames):
     un = s.obj(10, 230, "until")
     cnt = s.obj(10, 260, "f")
     inc = s.obj(50, 260, "+ 1")
-    z = s.msg(60, 200, "0")
+    z = s.msg(60, 230, "0")  # below [until]: its wire to [f]'s right inlet passes clear
     tff = s.obj(10, 290, "t f f")
-    mk = s.obj(110, 320, "makefilename \\$0-cell-%d")
-    tr = s.obj(10, 320, "tabread \\$0-map")
-    ex = s.obj(10, 350, "expr int(255*(1 - min(max($f1/250 \\, 0) \\, 1)))*257")
-    mfc = s.obj(10, 375, "makefilename #ff%04x")
-    mc = s.msg(10, 400, "color \\$1")
-    snd = s.obj(10, 430, "send")
+    # the cell's name on the left, its colour to the right: each wire keeps to its column
+    mk = s.obj(10, 350, "makefilename \\$0-cell-%d")
+    tr = s.obj(200, 320, "tabread \\$0-map")
+    ex = s.obj(200, 350, "expr int(255*(1 - min(max($f1/250 \\, 0) \\, 1)))*257")
+    mfc = s.obj(200, 375, "makefilename #ff%04x")
+    mc = s.msg(200, 400, "color \\$1")
+    snd = s.obj(200, 430, "send")
     s.chain(lb, tick, td)
     s.wire(rfr, 0, fs, 1)
     s.wire(td, 2, fs)
@@ -88,13 +89,16 @@ def pressure_map_driver(s, frames):
     return tick
 
 
+LABEL_W = 24  # characters: the width of the settings' console labels
+
+
 def ports_settings(name, listen_default, listen_what, connections):
     """The `settings` subpatch of a server patch NAME.pd: the UDP port it listens on
     (abstraction argument 1 or listen_default, None: none; receiver NAME-listen) -> $0-listen, the
     [netsend] targets in `connections` as (argument, default port, receiver, send name,
     label) -> connect/disconnect to the send name, and NAME-rate -> $0-rate. Every change
     prints one line on [print NAME]."""
-    s = Canvas("#N canvas 80 80 900 560 settings 0;")
+    s = Canvas("#N canvas 80 80 960 600 settings 0;")
     s.text(10, 10, "ports: the abstraction's arguments (0 or none = the default) \\, then the "
            f"{name}-* receivers. Each change prints one line.", 100)
     lb = s.obj(10, 50, "loadbang")
@@ -108,8 +112,9 @@ def ports_settings(name, listen_default, listen_what, connections):
         rl = s.obj(80, 170, f"r {name}-listen")
         ml = s.msg(10, 210, "listen \\$1")
         sl = s.obj(10, 240, "s \\$0-listen")
-        pl = s.msg(120, 210, f"listening on port \\$1 for {listen_what}")
-    pr = s.obj(120, 500, f"print {name}")
+        # the labels wrap at LABEL_W characters: the connection columns clear them
+        pl = s.msg(120, 210, f"listening on port \\$1 for {listen_what}, f {LABEL_W}")
+    pr = s.obj(120, 540, f"print {name}")
     s.wire(lb, 0, tb)
     if listens:
         s.wire(tb, n - 1, a1)
@@ -122,7 +127,7 @@ def ports_settings(name, listen_default, listen_what, connections):
     for k, (argn, default_port, receiver, send, label) in enumerate(connections):
         # the abstraction argument or the default port on localhost, and a receiver
         # HOST PORT that reconnects (disconnect first)
-        x = 300 * (k + 1)
+        x = 300 + 330 * k
         a = s.obj(x, 120, f"f \\${argn}")
         z = s.obj(x, 145, "sel 0")
         d = s.msg(x, 170, f"{default_port}")
@@ -130,10 +135,12 @@ def ports_settings(name, listen_default, listen_what, connections):
         r = s.obj(x + 110, 195, f"r {receiver}")
         lst = s.obj(x, 225, "list")
         t = s.obj(x, 250, "t a a b")
-        c = s.msg(x, 310, "connect \\$1 \\$2")
+        # [t a a b]'s outlets fan out left to right: connect below, disconnect and the
+        # label to the right, the [s] low enough for the labels' wires to [print] to pass
+        c = s.msg(x, 290, "connect \\$1 \\$2")
         disc = s.msg(x + 120, 280, "disconnect")
-        p = s.msg(x + 40, 340, f"{label} to \\$1:\\$2")
-        out = s.obj(x, 400, f"s {send}")
+        p = s.msg(x + 120, 310, f"{label} to \\$1:\\$2, f {LABEL_W}")
+        out = s.obj(x, 420, f"s {send}")
         s.wire(tb, n - 1 - int(listens) - k, a)
         s.chain(a, z, d, m, lst, t)
         s.wire(z, 1, m)
@@ -159,7 +166,7 @@ def stream_status(name, objects, second, second_fields, on_stop=None):
     starts, every 10 s while it runs, and when it stops (no frame on $0-frame-number for
     1 s). Both objects get `status` from $0-status-request. on_stop: a message box sent
     when a stream stops."""
-    s = Canvas("#N canvas 80 80 1000 560 status 0;")
+    s = Canvas("#N canvas 80 80 1040 800 status 0;")
     s.text(10, 10, f"one console line from the counters of {objects}: on "
            f"{name}-status \\, when a stream starts \\, every 10 s while it runs \\, and when "
            "it stops (no frame for 1 s)", 120)
@@ -176,7 +183,7 @@ def stream_status(name, objects, second, second_fields, on_stop=None):
     fields = floor_fields + second_fields
     pk = s.obj(10, 290, "pack" + " f" * len(fields))
     line = s.msg(10, 320, " ".join(f"{f} \\${k + 1}" for k, f in enumerate(fields)))
-    pr = s.obj(10, 500, f"print {name}")
+    pr = s.obj(10, 740, f"print {name}")
     s.wire(rs, 0, st)
     s.wire(st, 1, ms)
     s.wire(ms, 0, sst)
@@ -189,24 +196,25 @@ def stream_status(name, objects, second, second_fields, on_stop=None):
     for k in range(len(second_fields)):
         s.wire(route_c, k, pk, len(floor_fields) + k)
     s.chain(ff, pk, line, pr)
-    # stream start / stop / every 10 s
-    rn = s.obj(500, 60, "r \\$0-frame-number")
-    tn = s.obj(500, 90, "t b b")
-    dl = s.obj(500, 120, "delay 1000")
-    sp = s.obj(600, 120, "spigot 1")
-    tstart = s.obj(600, 150, "t b b")
-    m0 = s.msg(600, 400, "0")
-    mstart = s.msg(660, 400, "stream started")
-    tstop = s.obj(500, 150, "t b b b")
-    m1 = s.msg(520, 430, "1")
-    mstop = s.msg(450, 400, "stream stopped")
-    status_now = s.obj(360, 60, f"s {name}-status")
-    met = s.obj(800, 60, "metro 10000")
-    lb2 = s.obj(800, 30, "loadbang")
-    running = s.obj(800, 90, "spigot 0")
-    m1b = s.msg(880, 60, "1")
-    m0b = s.msg(920, 60, "0")
-    sst2 = s.obj(800, 120, f"s {name}-status")
+    # stream start / stop / every 10 s, below the routes: the feedback messages into the
+    # spigots' right inlets sit right of the [t] boxes, the console lines low, near [print]
+    rn = s.obj(500, 330, "r \\$0-frame-number")
+    tn = s.obj(500, 360, "t b b")
+    dl = s.obj(500, 390, "delay 1000")
+    sp = s.obj(600, 390, "spigot 1")
+    tstart = s.obj(600, 420, "t b b")
+    m0 = s.msg(650, 450, "0")
+    mstart = s.msg(660, 670, "stream started")
+    tstop = s.obj(500, 420, "t b b b")
+    m1 = s.msg(690, 450, "1")
+    mstop = s.msg(450, 670, "stream stopped")
+    status_now = s.obj(360, 470, f"s {name}-status")
+    met = s.obj(800, 330, "metro 10000")
+    lb2 = s.obj(800, 300, "loadbang")
+    running = s.obj(800, 360, "spigot 0")
+    m1b = s.msg(920, 420, "1")
+    m0b = s.msg(880, 520, "0")
+    sst2 = s.obj(800, 600, f"s {name}-status")
     s.wire(rn, 0, tn)
     s.wire(tn, 0, dl)
     s.wire(tn, 1, sp)
@@ -219,7 +227,7 @@ def stream_status(name, objects, second, second_fields, on_stop=None):
     s.wire(dl, 0, tstop)
     s.wire(tstop, 2, mstop)
     if on_stop:
-        s.wire(tstop, 2, s.msg(330, 430, on_stop))
+        s.wire(tstop, 2, s.msg(780, 670, on_stop))
     s.wire(tstop, 1, status_now)
     s.wire(tstop, 0, m1)
     s.wire(tstop, 0, m0b)
