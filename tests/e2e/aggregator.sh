@@ -7,6 +7,7 @@
 # stance tracker) computes offline from the same frames; bad packets sent straight to the
 # aggregator are counted, never crash it, and the stream goes on; with motion capture
 # markers arriving too, [niw/fuse] gives each foot fused from both.
+# niw-test: exclusive (fixed ports, the JACK server or a real-time stream: run beside no other such test)
 set -u
 . "$(dirname "$0")/lib/common.sh"
 py=/usr/bin/python3

@@ -13,6 +13,7 @@
 # floor's server (positions within 1 mm, forces within 0.5 N), one merged id per reference
 # id and back (ids persist when a foot walks from one half onto the other), and every foot
 # standing on both halves (tiles loaded on each side) is ONE contact.
+# niw-test: exclusive (fixed ports, the JACK server or a real-time stream: run beside no other such test)
 set -u
 . "$(dirname "$0")/lib/common.sh"
 py=/usr/bin/python3

@@ -14,6 +14,7 @@
 #     new taps as its load changed; one that never carried a load did not);
 #   - opening the patch prints no line twice (the load table: one line), and nothing
 #     printed an error.
+# niw-test: exclusive (fixed ports, the JACK server or a real-time stream: run beside no other such test)
 set -u
 . "$(dirname "$0")/lib/common.sh"
 py=/usr/bin/python3

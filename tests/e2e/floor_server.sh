@@ -6,6 +6,7 @@
 # /tuio/2Dcur bundles. Contact positions are compared with the simulator's exact pressure
 # centroids, ids with its stances; then a 1 kHz stream is held for 10 s and every frame is
 # counted.
+# niw-test: exclusive (fixed ports, the JACK server or a real-time stream: run beside no other such test)
 set -u
 . "$(dirname "$0")/lib/common.sh"
 py=/usr/bin/python3

@@ -6,6 +6,7 @@
 # a crouch's /niw/nav/zoom 2 (as weight-gestures sends it) zooms in by 2; the paradigm
 # switched live to magic-tape: walking past the tape pans east; a bad paradigm is refused
 # with one line and the stream goes on.
+# niw-test: exclusive (fixed ports, the JACK server or a real-time stream: run beside no other such test)
 set -u
 . "$(dirname "$0")/lib/common.sh"
 py=/usr/bin/python3

@@ -6,6 +6,7 @@
 # levels that come out over OSC (oscdump) are the ones `niw locate` finds in the same file,
 # in the same order. Then a bad library (a missing WAV) is refused with one line naming the
 # file, and the old library keeps working.
+# niw-test: exclusive (fixed ports, the JACK server or a real-time stream: run beside no other such test)
 set -u
 . "$(dirname "$0")/lib/common.sh"
 py=/usr/bin/python3

@@ -3,6 +3,7 @@
 # that stands in for the USB serial line is killed): pd keeps running, the console names
 # the lost device, and once a new device is given (shoes-device, sent over UDP while pd
 # runs) the steps come through again with the calibration that was set before.
+# niw-test: exclusive (fixed ports, the JACK server or a real-time stream: run beside no other such test)
 set -u
 . "$(dirname "$0")/lib/common.sh"
 py=/usr/bin/python3

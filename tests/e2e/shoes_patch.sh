@@ -5,6 +5,7 @@
 # offs per foot, their peak forces) and every /niw/shoe/force packet (real UDP, oscdump).
 # The stream is a synthetic walk encoded as the firmware does (docs/formats.md, the shoes),
 # with bounces inside the hysteresis band that a plain threshold would count as steps.
+# niw-test: exclusive (fixed ports, the JACK server or a real-time stream: run beside no other such test)
 set -u
 top=${NIW_TOP:-$(cd "$(dirname "$0")/../.." && pwd)}
 py=/usr/bin/python3

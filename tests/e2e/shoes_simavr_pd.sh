@@ -4,6 +4,7 @@
 # profile within the ADC's resolution after calibration (a press calibration made in
 # simavr too), every frame arrives, and the same bytes through `niw fsr decode` give the
 # same frames.
+# niw-test: exclusive (fixed ports, the JACK server or a real-time stream: run beside no other such test)
 set -eu
 niw=$NIW_TOP/build/bin/niw
 lib=$NIW_TOP/tests/e2e/lib

@@ -5,6 +5,7 @@
 # patches/floor-server.pd, whose [weight-gestures] sends /niw/gesture and /niw/nav/zoom
 # to oscdump. Every crouch zooms in by 2 and every jump out by 2, once each; the walk (its
 # walker's weight given) makes no gesture.
+# niw-test: exclusive (fixed ports, the JACK server or a real-time stream: run beside no other such test)
 set -u
 . "$(dirname "$0")/lib/common.sh"
 trap 'kill $(jobs -p) 2>/dev/null; wait 2>/dev/null; rm -rf "$work"' EXIT
