@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common.hpp"
+#include "locate_cache.hpp"
 #include "niw/io/text.hpp"
 #include "niw/pavement/calibrate.hpp"
 #include "niw/pavement/detector.hpp"
@@ -48,7 +49,8 @@ corner (and each take) out and locating it with the rest; one line on stderr say
 was chosen and the cross-validated figures. An option given below fixes that setting.
 
   REC.wav             the recording: one channel per accelerometer, the footprints'
-                      channels and rate (any libsndfile format); - for stdin
+                      channels (any libsndfile format, any rate: footprints at another
+                      rate are resampled to the recording's); - for stdin
   --footprints DIR    the footprint library: DIR/footprints.csv (file,row,col,x,y for a
                       grid of corners, or file,x,y for scattered points) and the WAVs it
                       names (docs/pavement.md)
@@ -56,6 +58,11 @@ was chosen and the cross-validated figures. An option given below fixes that set
                       without this option)
   --no-calibrate      locate with the built-in defaults (those suit the simulated 12 cm
                       slab of `niw sim pavement` and 0.5-0.6 m tiles)
+  --no-cache          calibrate afresh and keep nothing. Otherwise a calibration is kept
+                      in $XDG_CACHE_HOME/niw (default ~/.cache/niw), keyed by the
+                      library's contents, the rate and the options that steer it, and
+                      the next run with the same ones takes it from there ("calibration:
+                      from cache" on stderr); a changed WAV or footprints.csv misses it
   --outside-below X   a step whose best tile scores below X is outside the area and goes
                       to the nearest edge tile (0: never)
   --centre            x, y the winning tile's centre (the best point's, scattered)
@@ -90,7 +97,7 @@ Detection (the same settings cut the footprints' windows):
   --help              this text
 
 Bad input (a library with differing rates or channels, a missing file, a hole in the
-grid, a silent channel; a recording with other channels or rate, or samples that are not
+grid, a silent channel; a recording with other channels, or samples that are not
 finite) gives a one-line error naming the file, channel or corner and a non-zero exit.
 Taps at the first sample or late in a long file, any gain, DC offsets and a few clipped
 samples are fine.
@@ -101,7 +108,7 @@ struct Options {
     pavement::LibraryConfig lib;
     pavement::LocalizerConfig loc;
     pavement::CalibrationFixed fixed;
-    bool confidence = false, calibrate_only = false, no_calibrate = false;
+    bool confidence = false, calibrate_only = false, no_calibrate = false, no_cache = false;
 };
 
 std::vector<double> parse_list(const std::string& option, const std::string& v)
@@ -144,6 +151,8 @@ Options parse(int argc, char** argv)
             o.calibrate_only = true;
         } else if (a == "--no-calibrate") {
             o.no_calibrate = true;
+        } else if (a == "--no-cache") {
+            o.no_cache = true;
         } else if (a == "--centre") {
             o.loc.interpolate_position = false;
         } else if (take_option(argc, argv, i, "--outside-below", v)) {
@@ -373,10 +382,17 @@ int locate(int argc, char** argv)
 {
     if (help_requested(argc, argv, kUsage)) return 0;
     Options o = parse(argc, argv);
-    auto lib = pavement::FootprintLibrary::load(o.footprints, o.lib);
+    // The recording first: a library at another rate is resampled to the recording's.
+    pavement::Audio rec;
+    if (!o.calibrate_only) rec = pavement::read_audio(o.in);
+    const std::string name = o.in == "-" ? "stdin" : o.in;
+    auto lib = pavement::FootprintLibrary::load(o.footprints, o.lib, o.calibrate_only ? 0.0 : rec.rate_hz);
     if (const char* why = pavement::validate(o.loc, lib->rate_hz())) throw UsageError{why};
+    if (lib->recorded_rate_hz() != lib->rate_hz())
+        std::fprintf(stderr, "niw locate: the footprints resampled from %g Hz to the recording's %g Hz\n", lib->recorded_rate_hz(),
+                     lib->rate_hz());
     const auto calibrate = [&] {
-        const pavement::Calibration cal = pavement::calibrate(lib, o.loc, o.fixed);
+        const pavement::Calibration cal = calibrate_cached(lib, o.footprints, o.loc, o.fixed, !o.no_cache);
         std::fprintf(stderr, "niw locate: %s\n", cal.summary().c_str());
         lib = cal.calibrated;
         o.loc = cal.localizer;
@@ -386,15 +402,8 @@ int locate(int argc, char** argv)
         return 0;
     }
 
-    const pavement::Audio rec = pavement::read_audio(o.in);
-    const std::string name = o.in == "-" ? "stdin" : o.in;
     if (rec.channels != lib->channels())
         throw UsageError{name + ": " + std::to_string(rec.channels) + " channels, but the footprints have " + std::to_string(lib->channels())};
-    if (rec.rate_hz != lib->rate_hz()) {
-        char buf[128];
-        std::snprintf(buf, sizeof buf, ": %g Hz, but the footprints are at %g Hz", rec.rate_hz, lib->rate_hz());
-        throw UsageError{name + buf};
-    }
     const std::size_t ch = static_cast<std::size_t>(rec.channels);
     for (std::size_t k = 0; k < rec.samples.size(); ++k)
         if (!std::isfinite(rec.samples[k]))

@@ -12,6 +12,7 @@
 #include "tap.hpp"
 #include "niw/io/text.hpp"
 #include "niw/pavement/wav.hpp"
+#include "niw/util/resample.hpp"
 
 namespace niw::pavement {
 
@@ -35,8 +36,9 @@ std::string rate_text(double hz)
 
 }  // namespace
 
-std::shared_ptr<const FootprintLibrary> FootprintLibrary::load(const std::string& dir, const LibraryConfig& c)
+std::shared_ptr<const FootprintLibrary> FootprintLibrary::load(const std::string& dir, const LibraryConfig& c, double rate_hz)
 {
+    if (rate_hz < 0.0 || !std::isfinite(rate_hz)) fail(dir + ": the rate to resample to must be > 0 (0: as recorded)");
     const std::string csv = dir + "/footprints.csv";
     std::string text, error;
     if (!io::read_file(csv, text, error)) fail(csv + ": " + error);
@@ -114,18 +116,26 @@ std::shared_ptr<const FootprintLibrary> FootprintLibrary::load(const std::string
         t.col = r.col;
         t.x_m = r.x;
         t.y_m = r.y;
-        t.samples = std::move(a.samples);
+        t.samples = rate_hz > 0.0 && rate_hz != rate ? util::resample(a.samples, channels, rate, rate_hz) : std::move(a.samples);
         taps.push_back(std::move(t));
     }
-    return from_recordings(rate, channels, std::move(taps), c, csv);
+    return make(rate_hz > 0.0 ? rate_hz : rate, rate, channels, taps, c, csv);
 }
 
 std::shared_ptr<const FootprintLibrary> FootprintLibrary::from_recordings(double rate_hz, int channels,
                                                                           std::vector<FootprintRecording> taps,
                                                                           const LibraryConfig& c, const std::string& where)
 {
+    return make(rate_hz, rate_hz, channels, taps, c, where);
+}
+
+std::shared_ptr<const FootprintLibrary> FootprintLibrary::make(double rate_hz, double recorded_hz, int channels,
+                                                               std::vector<FootprintRecording>& taps, const LibraryConfig& c,
+                                                               const std::string& where)
+{
     std::shared_ptr<FootprintLibrary> lib(new FootprintLibrary());
     lib->rate_ = rate_hz;
+    lib->recorded_rate_ = recorded_hz;
     lib->channels_ = channels;
     lib->cfg_ = c;
     lib->build(taps, where);

@@ -54,8 +54,11 @@ struct Footprint {
 
 class FootprintLibrary {
 public:
-    // Reads DIR/footprints.csv and its WAVs. Throws std::runtime_error (one line).
-    static std::shared_ptr<const FootprintLibrary> load(const std::string& dir, const LibraryConfig& c = {});
+    // Reads DIR/footprints.csv and its WAVs. Throws std::runtime_error (one line). With
+    // rate_hz > 0 the taps are resampled to that rate as they are read (band-limited:
+    // niw/util/resample.hpp), so that a library recorded at one rate serves a stream at
+    // another; rate_hz() is then that rate and recorded_rate_hz() the files'.
+    static std::shared_ptr<const FootprintLibrary> load(const std::string& dir, const LibraryConfig& c = {}, double rate_hz = 0.0);
     // The same from recordings in memory (tests, the simulator); `where` names the source.
     static std::shared_ptr<const FootprintLibrary> from_recordings(double rate_hz, int channels,
                                                                    std::vector<FootprintRecording> taps,
@@ -67,6 +70,7 @@ public:
     std::shared_ptr<const FootprintLibrary> recut(const LibraryConfig& c) const;
 
     double rate_hz() const { return rate_; }
+    double recorded_rate_hz() const { return recorded_rate_; }
     int channels() const { return channels_; }
     // A scattered library has points and no grid: corner_rows() etc. are 0, corners() the
     // number of points, corner_index() meaningless.
@@ -99,11 +103,14 @@ public:
 
 private:
     FootprintLibrary() = default;
+    static std::shared_ptr<const FootprintLibrary> make(double rate_hz, double recorded_hz, int channels,
+                                                        std::vector<FootprintRecording>& taps, const LibraryConfig& c,
+                                                        const std::string& where);
     void build(std::vector<FootprintRecording>& taps, const std::string& where);
     void group(const std::vector<FootprintRecording>& taps, const std::string& where);
     void cut();  // windows_ and spectra_ from segments_
 
-    double rate_ = 0.0;
+    double rate_ = 0.0, recorded_rate_ = 0.0;
     int channels_ = 0, rows_ = 0, cols_ = 0;
     bool scattered_ = false;
     std::size_t clipped_ = 0;
