@@ -16,3 +16,11 @@ include $(PDLIBBUILDER_DIR)/Makefile.pdlibbuilder
 # depends on the adapter and the core's headers, and every binary on the core library.
 $(class.sources:.cpp=.o): $(wildcard *.hpp) $(shell find ../dsp/include -name '*.h*')
 $(class.sources:.cpp=.$(extension)): $(NIW_CORE_LIB)
+
+# The help patches' example data in folders of their own (help/trloc-example: the
+# footprint library and walk trloc~-help.pd plays), installed beside the help patches.
+helpdirs = trloc-example
+install: install-helpdirs
+install-helpdirs: all
+	$(foreach v, $(helpdirs), $(INSTALL_DIR) "$(installpath)/$v";)
+	$(foreach v, $(helpdirs), $(INSTALL_DATA) $(wildcard ../help/$v/*) "$(installpath)/$v";)

@@ -64,6 +64,40 @@ done
 check "$opened patches open from ~/Documents/Pd/externals/niw without an error${bad:+ (${bad[*]})}" \
   '[ ${#bad[@]} -eq 0 ] && [ "$opened" -gt 0 ]'
 
+# The trloc~ example works with nothing but the package: trloc~-help.pd, opened from the
+# installed folder in real time (-nosound, at Pd's default 44.1 kHz: the 8 kHz library
+# resampled at a ratio that is not whole), loads trloc-example/ and, sent `play`, plays
+# the walk into [niw/trloc~]; its steps (printed by the help patch) are scored against
+# the walk's truth. The bounds are what niw locate gives on the same files (every step
+# within one line, 71% of the steps inside on the right tile), less one step.
+printf '%s\n' '#N canvas 0 0 400 200 12;' '#X obj 10 10 r trloc-example-done;' '#X obj 10 40 delay 300;' \
+  '#X msg 10 70 \; pd quit;' '#X obj 200 10 loadbang;' '#X obj 200 40 delay 60000;' '#X msg 200 70 \; pd quit 1;' \
+  '#X connect 0 0 1 0;' '#X connect 1 0 2 0;' '#X connect 3 0 4 0;' '#X connect 4 0 5 0;' >"$tmp/quit-after-walk.pd"
+out=$(cd "$tmp" && HOME=$home timeout 90 pd -nogui -nosound -stderr -open "$pkg/trloc~-help.pd" \
+  -open "$tmp/quit-after-walk.pd" -send "pd dsp 1" -send "trloc-example play" 2>&1)
+check "trloc~-help resamples the example library to Pd's rate as it loads" \
+  'printf "%s" "$out" | grep -q "trloc-example: 35 corners .* at 44100 Hz (resampled from 8000 Hz); calibrated"'
+score=$(printf '%s\n' "$out" | awk -v truth="$pkg/trloc-example/walk-truth.csv" '
+  BEGIN { n = 0
+          while ((getline l < truth) > 0) { if (l ~ /^t,/) continue; split(l, f, ",")
+            n++; tin[n] = f[4]; trow[n] = f[5]; tcol[n] = f[6]; tline[n] = f[7]; tlev[n] = f[8] } }
+  /^trloc~: step / { s++; row[s] = $5; col[s] = $6; line[s] = $7 }
+  /^trloc~: alarm / { a++; lev[a] = $3 }
+  END { for (k = 1; k <= n; k++) {
+          d = line[k] - tline[k]; if (d < 0) d = -d
+          near += (k <= s && d <= 1); exact += (k <= s && d == 0); levok += (k <= a && lev[k] == tlev[k])
+          if (tin[k]) { inside++; tile += (k <= s && row[k] == trow[k] && col[k] == tcol[k]) }
+          else { outside++; edge += (k <= s && line[k] == tline[k]) } }
+        printf "%d %d %d %d %d %d %d %d %d %d\n", n, s, a, near, exact, levok, inside, tile, outside, edge }')
+read -r n_true n_steps n_alarms near exact levok inside tile outside edge <<<"$score"
+check "trloc~-help locates the bundled walk: $n_steps steps and $n_alarms alarms for $n_true true ones" \
+  '[ "$n_true" -eq 10 ] && [ "$n_steps" -eq "$n_true" ] && [ "$n_alarms" -eq "$n_true" ]'
+check "... every step within one line of the truth ($near of $n_true), $exact on the right line (at least 7)" \
+  '[ "$near" -eq "$n_true" ] && [ "$exact" -ge 7 ]'
+check "... $tile of the $inside steps inside on the right tile (at least 5), $edge of the $outside outside on the nearest edge line" \
+  '[ "$tile" -ge 5 ] && [ "$edge" -eq "$outside" ]'
+check "... the warning level right for $levok of $n_true steps (at least 8)" '[ "$levok" -ge 8 ]'
+
 # 2. Pd's default user folder: no settings, nothing on the path but Pd's standard one.
 home2=$tmp/home2
 mkdir -p "$home2/.local/lib/pd/extra"
