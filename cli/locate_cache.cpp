@@ -70,7 +70,8 @@ void localizer_fields(pv::LocalizerConfig& c, F&& f)
     f("oversample", c.oversample), f("interpolate", c.interpolate), f("signed_peak", c.signed_peak), f("whiten_hz", c.whiten_hz);
     f("estimator", c.estimator), f("remove_dc", c.remove_dc), f("outside_below", c.outside_below);
     f("outside_band_lo_hz", c.outside_band_lo_hz), f("outside_band_hi_hz", c.outside_band_hi_hz);
-    f("outside_weight", c.outside_weight), f("interpolate_position", c.interpolate_position), f("level_by_line", c.level_by_line);
+    f("outside_weight", c.outside_weight), f("interpolate_position", c.interpolate_position);
+    // Not level_by_line: the calibration never reads it, and a hit keeps the run's own.
 }
 template <class F>
 void figure_fields(const char* p, pv::CalibrationFigures& g, F&& f)
@@ -135,21 +136,6 @@ struct Reader {
             const auto e = pv::parse_estimator(*s);
             ok = ok && e.has_value();
             if (e) v = *e;
-        }
-    }
-    void operator()(const char* n, std::vector<int>& v)
-    {
-        const std::string* s = find(n);
-        if (!s) return;
-        v.clear();
-        std::string_view rest = *s, f;
-        while (!rest.empty()) {
-            const std::size_t sp = rest.find(' ');
-            f = rest.substr(0, sp);
-            rest = sp == std::string_view::npos ? std::string_view() : rest.substr(sp + 1);
-            long l = 0;
-            if (!io::parse_long(f, l)) ok = false;
-            v.push_back(static_cast<int>(l));
         }
     }
 };

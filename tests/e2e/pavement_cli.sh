@@ -13,10 +13,15 @@
 # 84-95%; outside the nearest edge line 84-95% (seed 2: 94.9%; 0.5-1 m beside the area
 # is the hard part: 58-92%), within 0.5 m 89-97%, beyond the boundary 100%; recall 100%,
 # false steps 0.
+# Also: a walk at another rate than the library's (the library resampled); the calibration
+# cache (docs/cli.md): every run here shares one cache folder, so each library calibrates
+# once; a second run takes the calibration from the cache and writes the same CSV, a
+# changed WAV misses it, a corrupt entry is ignored with a note, --no-cache bypasses it.
 set -uo pipefail
 . "$(dirname "$0")/lib/common.sh"
 trap '[ -n "${KEEP:-}" ] || rm -rf "$work"' EXIT
 py=/usr/bin/python3
+export XDG_CACHE_HOME=$work/cache
 
 # --- help --------------------------------------------------------------------------------
 "$niw" locate --help >"$work/help.txt" 2>&1
@@ -57,6 +62,8 @@ cat "$work/sim.txt"
 "$niw" locate --footprints "$work/lib" "$work/walk.wav" --truth "$work/truth.csv" -o "$work/steps.csv" 2>"$work/table.txt"
 check "locate exits 0" test $? -eq 0
 cat "$work/table.txt"
+check "the first run calibrates (the cache is empty)" sh -c "grep -q '^niw locate: calibrated on 35 corners' '$work/table.txt' && ! grep -q 'from cache' '$work/table.txt'"
+check "... and keeps the calibration in \$XDG_CACHE_HOME/niw" test "$(ls "$work/cache/niw" | grep -c '^calibration-.*\.txt$')" -eq 1
 check "CSV header" sh -c "head -1 '$work/steps.csv' | grep -qx 't,x,y,row,col,line,level,score'"
 check "the four estimators side by side" sh -c "for e in median-of-corner-means median-of-corner-medians mean-of-sensor-medians median-of-sensor-medians; do grep -q \"^\$e \" '$work/table.txt' || exit 1; done"
 check "line = row + 1, level from the line (3,3,2,2,1,1), x y inside the tile" $py -c "
@@ -113,10 +120,59 @@ check "no false steps" test "$(val false)" = 0
 # --- the same through stdin, other estimators, options ---------------------------------------
 "$niw" locate --footprints "$work/lib" - <"$work/walk.wav" >"$work/steps-stdin.csv" 2>/dev/null
 check "stdin gives the same CSV" cmp -s "$work/steps.csv" "$work/steps-stdin.csv"
-"$niw" locate --footprints "$work/lib" "$work/walk.wav" >"$work/steps-again.csv" 2>/dev/null
+"$niw" locate --footprints "$work/lib" "$work/walk.wav" >"$work/steps-again.csv" 2>"$work/again.txt"
 check "the same input, the same CSV" cmp -s "$work/steps.csv" "$work/steps-again.csv"
+check "... its calibration from the cache (no calibration run)" grep -q "^niw locate: calibration: from cache ($work/cache/niw/calibration-" "$work/again.txt"
+check "... reported as the first run reported it" sh -c "grep '^niw locate: calibrated on' '$work/table.txt' | sed 's/ ([0-9]* settings.*//' >'$work/c1.txt'; grep '^niw locate: calibrated on' '$work/again.txt' | sed 's/ ([0-9]* settings.*//' | cmp -s - '$work/c1.txt'"
+# The cache's other cases with the band, lags, window and whitening fixed, so that their
+# calibrations (the estimator and outside threshold only) are quick.
+fixed="--band 40,400 --max-lag 0.005 --window 4096 --whiten 0"
+n_entries() { ls "$work/cache/niw" | grep -c '^calibration-.*\.txt$'; }
+"$niw" locate --footprints "$work/lib" $fixed --calibrate 2>"$work/f1.txt"
+check "other options, another entry" sh -c "! grep -q 'from cache' '$work/f1.txt' && test $(n_entries) -eq 2"
+n=$(n_entries)
+"$niw" locate --footprints "$work/lib" $fixed --calibrate --no-cache 2>"$work/nocache.txt"
+check "--no-cache: calibrated afresh, nothing written" sh -c "! grep -q 'from cache' '$work/nocache.txt' && grep -q '^niw locate: calibrated on' '$work/nocache.txt' && test $(n_entries) -eq $n"
+# A changed WAV (one corner 2 dB louder: other bytes) misses.
+cp -r "$work/lib" "$work/lib-changed"
+$py -c "
+import numpy as np, scipy.io.wavfile as w, warnings; warnings.simplefilter('ignore')
+r, x = w.read('$work/lib/corner_2_2.wav'); w.write('$work/lib-changed/corner_2_2.wav', r, (x * 1.26).astype(np.float32))"
+"$niw" locate --footprints "$work/lib-changed" $fixed --calibrate 2>"$work/changed.txt"
+check "a changed WAV misses the cache" sh -c "! grep -q 'from cache' '$work/changed.txt' && grep -q '^niw locate: calibrated on' '$work/changed.txt'"
+# A corrupt entry: ignored with a one-line note, calibrated again and rewritten.
+"$niw" locate --footprints "$work/lib" $fixed --calibrate 2>"$work/c-before.txt"
+check "--calibrate alone takes it from the cache too" grep -q "from cache" "$work/c-before.txt"
+hit=$(sed -n 's/^niw locate: calibration: from cache (\(.*\))$/\1/p' "$work/c-before.txt")
+sed -i 's/^outside_below .*/outside_below 0.5x/' "$hit"
+"$niw" locate --footprints "$work/lib" $fixed --calibrate 2>"$work/corrupt.txt"
+check "a corrupt entry: one note, calibrated again" sh -c "test \$(grep -c 'note: ignoring the calibration cache entry .*corrupt' '$work/corrupt.txt') -eq 1 && grep -q '^niw locate: calibrated on' '$work/corrupt.txt' && ! grep -q 'from cache' '$work/corrupt.txt'"
+"$niw" locate --footprints "$work/lib" $fixed --calibrate 2>"$work/c-after.txt"
+check "... and rewritten: the next run hits it" grep -q "from cache" "$work/c-after.txt"
+
+# --- a walk at another rate: the library resampled to it ----------------------------------------
+"$niw" sim pavement -o "$work/walk16.wav" --truth "$work/truth16.csv" --rate 16000 --seed 5 --steps 30 2>/dev/null
+"$niw" locate --footprints "$work/lib" "$work/walk16.wav" --truth "$work/truth16.csv" -o "$work/steps16.csv" 2>"$work/table16.txt"
+check "a 16 kHz walk with the 8 kHz library: located" test $? -eq 0
+grep -v "^ " "$work/table16.txt" | head -n 4
+check "... the library resampled to the walk's rate" grep -q "^niw locate: the footprints resampled from 8000 Hz to the recording's 16000 Hz" "$work/table16.txt"
+# ... as well as a library simulated at 16 kHz itself (within a step of 18 inside), every
+# step inside within one line.
+"$niw" sim pavement --library "$work/lib16" --rate 16000 --seed 1 2>/dev/null
+"$niw" locate --footprints "$work/lib16" "$work/walk16.wav" --truth "$work/truth16.csv" >/dev/null 2>"$work/native16.txt"
+check "... inside: as good as a 16 kHz library, every step within one line, recall >= 98%" $py -c "
+import re, sys
+def figures(path):
+    t = open(path).read()
+    m = re.search(r'^median-of-corner-means +([0-9.]+)% +([0-9.]+)% +([0-9.]+)%', t, re.M)
+    return [float(v) for v in m.groups()] + [float(re.search(r'recall ([0-9.]+)%', t).group(1))]
+a, b = figures('$work/table16.txt'), figures('$work/native16.txt')
+print('    line exact, within one line, tile exact, recall: resampled %s, simulated at 16 kHz %s' % (a, b))
+step = 100.0 / 18
+sys.exit(0 if a[0] >= b[0] - step and a[2] >= b[2] - step and a[1] >= 100 and a[3] >= 98 else 1)"
+
 for e in median-of-means mean-of-medians median-of-corner-medians median-of-sensor-medians; do
-  "$niw" locate --footprints "$work/lib" --estimator $e "$work/walk.wav" >"$work/steps-$e.csv" 2>/dev/null
+  "$niw" locate --footprints "$work/lib" --no-calibrate --estimator $e "$work/walk.wav" >"$work/steps-$e.csv" 2>/dev/null
   check "--estimator $e: one row per step" test "$(wc -l <"$work/steps-$e.csv")" -eq "$(wc -l <"$work/steps.csv")"
 done
 "$niw" locate --footprints "$work/lib" --levels 9,8,7,6,5,4 --confidence "$work/walk.wav" >"$work/steps-levels.csv" 2>/dev/null
@@ -159,7 +215,10 @@ echo "gone.wav,2,2,1.25,1.0" >>"$work/bad/footprints.csv"
 fails_one_line "library, a missing file" "gone.wav" "$niw" locate --footprints "$work/bad" "$work/walk.wav"
 grep -v "^corner_4_3.wav," "$work/footprints.csv" >"$work/bad/footprints.csv"
 fails_one_line "library, a hole in the grid" "corner (row 4, col 3)" "$niw" locate --footprints "$work/bad" "$work/walk.wav"
-fails_one_line "recording, another rate" "16000 Hz" "$niw" locate --footprints "$work/lib" "$work/rate16.wav"
+$py -c "
+import numpy as np, scipy.io.wavfile as w
+w.write('$work/ch4.wav', 8000, np.zeros((8000, 4), np.float32))"
+fails_one_line "recording, other channels" "4 channels, but the footprints have 8" "$niw" locate --footprints "$work/lib" "$work/ch4.wav"
 fails_one_line "no library" "--footprints" "$niw" locate "$work/walk.wav"
 fails_one_line "unknown estimator" "--estimator" "$niw" locate --footprints "$work/lib" --estimator mode "$work/walk.wav"
 fails_one_line "sim: nothing to write" "nothing to write" "$niw" sim pavement
