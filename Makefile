@@ -102,7 +102,7 @@ ALLOC_PD := $(BUILD)/tests/pd/alloccount.so
 # The unit tests run once, under ASan + UBSan (the core at -O1; the -O2 core that users get
 # is what every Pd and end-to-end test runs). `make unit-fast` builds them against the -O2
 # core as well (build/tests/unit_tests), for a quicker run while working.
-unit-tests: $(BUILD)/tests/unit_tests_asan $(BUILD)/tests/rt_tsan $(ALLOC_SO) $(ALLOC_PD)
+unit-tests: $(BUILD)/tests/unit_tests_asan $(BUILD)/tests/rt_tsan $(ALLOC_SO) $(ALLOC_PD) $(TRLOC_SAN)
 unit-fast: $(BUILD)/tests/unit_tests
 
 $(ALLOC_SO): tests/support/alloc_count.cpp tests/support/alloc_count.hpp
@@ -127,6 +127,21 @@ $(BUILD)/tests/rt_tsan: tests/unit/test_rt_handover.cpp tests/support/alloc_coun
 	@mkdir -p $(@D)
 	$(CXX) $(CXXSTD) -O1 -g1 $(ARCH) $(WARN) $(INCLUDES) -DNIW_SANITIZED=1 -fsanitize=thread -o $@ \
 	  tests/unit/test_rt_handover.cpp tests/support/alloc_count.cpp -lgtest -lgtest_main -lpthread -ldl
+
+# [niw/trloc~] once more under ThreadSanitizer and once under AddressSanitizer (its leak
+# checker), for tests/e2e/trloc_sanitizers.sh: the library hand-over between its worker,
+# perform and the scheduler, in the real pd (the runtime preloaded). The core stays the
+# -O2 one: what is checked is the object's own threads and hand-over.
+TRLOC_SAN := $(BUILD)/tests/pd-tsan/niw/trloc~.pd_linux $(BUILD)/tests/pd-asan/niw/trloc~.pd_linux
+TRLOC_SAN_DEPS := externals/trloc~.cpp externals/niw_pd.hpp $(CORE_LIB) $(wildcard dsp/include/niw/util/rt/*.hpp)
+$(BUILD)/tests/pd-tsan/niw/trloc~.pd_linux: $(TRLOC_SAN_DEPS)
+	@mkdir -p $(@D)
+	$(CXX) $(CXXSTD) -O1 -g1 $(ARCH) $(WARN) -fPIC -shared -fsanitize=thread -Idsp/include -I/usr/include/pd -o '$@' \
+	  'externals/trloc~.cpp' $(CORE_LIB) $(CORE_LIBS)
+$(BUILD)/tests/pd-asan/niw/trloc~.pd_linux: $(TRLOC_SAN_DEPS)
+	@mkdir -p $(@D)
+	$(CXX) $(CXXSTD) -O1 -g1 $(ARCH) $(WARN) -fPIC -shared -fsanitize=address -fno-omit-frame-pointer -Idsp/include \
+	  -I/usr/include/pd -o '$@' 'externals/trloc~.cpp' $(CORE_LIB) $(CORE_LIBS)
 
 $(BUILD)/bench/%: bench/%.cpp $(CORE_LIB)
 	@mkdir -p $(@D)
