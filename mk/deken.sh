@@ -15,10 +15,13 @@ pkg=$stage/niw
 rm -rf "$stage"
 mkdir -p "$pkg/lib/copyright"
 
-# The objects, help patches, niw-meta.pd, README and LICENSE as pd-lib-builder installs
-# them for build/pd, the binaries stripped of their debugging sections.
+# The objects, help patches (and the data they play: trloc-example/), niw-meta.pd, README
+# and LICENSE as pd-lib-builder installs them for build/pd, the binaries stripped of
+# their debugging sections.
 cp -a "$build"/pd/niw/. "$pkg"/
 for obj in "$pkg"/*.pd_linux; do strip --strip-unneeded "$obj"; done
+[ -f "$pkg/trloc-example/footprints.csv" ] && [ -f "$pkg/trloc-example/walk.wav" ] ||
+  { echo "deken: $build/pd/niw has no trloc-example/ (make externals installs it)" >&2; exit 1; }
 
 # The application patches, their abstractions and data (the generators stay behind).
 mkdir -p "$pkg/patches"
