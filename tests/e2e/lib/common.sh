@@ -5,6 +5,7 @@ niw=${NIW:-$top/build/bin/niw}
 lib=$top/tests/e2e/lib
 export PYTHONPATH="$lib${PYTHONPATH:+:$PYTHONPATH}"  # checks.py, pdrun.py, osc.py for the Python parts
 work=$(mktemp -d)
+export XDG_CACHE_HOME=$work/cache  # niw locate's calibration cache: each test its own, never the user's
 fails=0 failed_checks=""
 check() {  # check NAME CONDITION...
   local name=$1; shift
