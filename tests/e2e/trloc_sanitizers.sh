@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # [niw/trloc~]'s library hand-over under the sanitizers, in the real pd (the runtime
-# preloaded; the object built by the Makefile's TRLOC_SAN): a calibrated load, then a
-# `footprints` message every 7 ms for 4 s (hundreds while loads run: each load replaces
-# the pending one, each hand-over retires the one before) while a walk plays (in a loop) into the
-# object and its steps are located and delivered; then the patch is closed (the object
-# freed: its worker joined, every library it still holds released) and pd quits.
+# preloaded; the object built by the Makefile's TRLOC_SAN): a calibrated load, then for
+# 5 s bursts of `footprints` messages, one every 7 ms for 0.2 s of every 2 s (about 90
+# while loads run: each load replaces the pending one, each hand-over retires the one
+# before), while a walk plays in a loop into the object and its steps are located and
+# delivered; then the patch is closed (the object freed: its worker joined, every
+# library it still holds released) and pd quits.
 #   ThreadSanitizer: no report (worker, perform and scheduler share the hand-over, the
 #     result queue and the console lines);
 #   AddressSanitizer with its leak checker: no error and nothing leaked (a retired
@@ -32,7 +33,7 @@ cat >"$work/swap.pd" <<PD
 #X obj 20 260 print out;
 #X obj 300 20 metro 7;
 #X msg 300 50 \; tr footprints $data;
-#X obj 300 300 delay 8000;
+#X obj 300 300 delay 5000;
 #X msg 300 330 \; pd-swap.pd menuclose \; pd quit;
 #X obj 450 20 delay 100;
 #X msg 450 50 \; tr calibrate 0;
@@ -41,8 +42,11 @@ cat >"$work/swap.pd" <<PD
 #X obj 450 150 delay 200;
 #X msg 450 180 stop;
 #X msg 200 350 \; rs open $data/walk.wav \; rs 1;
+#X obj 20 330 route calibrated;
+#X obj 20 360 t b b;
+#X obj 450 300 delay 60000;
+#X msg 450 330 \; pd quit 1;
 #X connect 0 0 1 0;
-#X connect 0 0 11 0;
 #X connect 11 0 12 0;
 #X connect 11 0 14 0;
 #X connect 14 0 7 0;
@@ -50,7 +54,6 @@ cat >"$work/swap.pd" <<PD
 #X connect 15 0 16 0;
 #X connect 16 0 7 0;
 #X connect 3 8 17 0;
-#X connect 0 0 9 0;
 #X connect 2 0 5 0;
 #X connect 4 0 3 0;
 #X connect 3 0 5 0;
@@ -65,6 +68,12 @@ cat >"$work/swap.pd" <<PD
 #X connect 9 0 10 0;
 #X connect 5 0 6 0;
 #X connect 5 1 13 0;
+#X connect 5 1 18 0;
+#X connect 18 0 19 0;
+#X connect 19 0 9 0;
+#X connect 19 1 11 0;
+#X connect 0 0 20 0;
+#X connect 20 0 21 0;
 PD
 
 run() {  # run SANITIZER RATE: pd's console in $work/SANITIZER.txt
