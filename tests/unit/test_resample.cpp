@@ -93,10 +93,10 @@ TEST(Resample, RejectsWhatTheLowerRateCannotCarry)
         const std::vector<float> y = resample(sine(9000, 44100, 44100), 1, 44100, 16000);
         EXPECT_LT(20.0 * std::log10(rms_middle(y) / std::sqrt(0.5)), -90.0);
     }
-    {
-        // Just inside the stopband's edge (0.99 of the 4 kHz Nyquist) it is already 60 dB down.
-        const std::vector<float> y = resample(sine(4100, 48000, 48000), 1, 48000, 8000);
-        EXPECT_LT(20.0 * std::log10(rms_middle(y) / std::sqrt(0.5)), -60.0);
+    // From 0.99 of the 4 kHz Nyquist on, and just past it, the stopband (about -100 dB).
+    for (const double hz : {3960.0, 4100.0}) {
+        const std::vector<float> y = resample(sine(hz, 48000, 48000), 1, 48000, 8000);
+        EXPECT_LT(20.0 * std::log10(rms_middle(y) / std::sqrt(0.5)), -90.0) << hz << " Hz";
     }
     // Up from 8 kHz the images above 4 kHz are not made: the output holds only the tone.
     const std::vector<float> up = resample(sine(3000, 8000, 8000), 1, 8000, 48000);
