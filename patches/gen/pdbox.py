@@ -17,6 +17,14 @@ IEM = {"bng", "tgl", "nbx", "hsl", "vsl", "hslider", "vslider", "hradio", "vradi
        "cnv", "my_canvas", "vu", "knob"}
 
 
+def set_metrics(measured):
+    """Use the metrics a GUI measured instead of Pd's nominal ones (the most any GUI
+    reports): its list of `tk-size width height` for Pd's sizes in order."""
+    global FONTS
+    v = [int(x) for x in measured]
+    FONTS = [(f[0], v[3 * i + 1], v[3 * i + 2]) for i, f in enumerate(FONTS) if 3 * i + 2 < len(v)]
+
+
 def font_metrics(size):
     """(character width, line height) of Pd's font nearest below `size`."""
     best = FONTS[0]
@@ -123,6 +131,8 @@ class Box:
     def __init__(self, kind, rect, index, text, canvas):
         self.kind, self.rect, self.index, self.text, self.canvas = kind, rect, index, text, canvas
         self.rec = getattr(canvas, "last_rec", None)  # the record it comes from
+        self.words = getattr(canvas, "last_words", [])  # and that record's atoms
+        self.child = None  # a subpatch's canvas
 
     def __repr__(self):
         return f"{self.kind} {self.rect} [{self.text[:40]}]"
@@ -241,6 +251,7 @@ def parse(path_or_text, is_text=False):
         for_rec = cur if kind != "restore" else cur.parent
         if for_rec is not None:
             for_rec.last_rec = rec_index
+            for_rec.last_words = a
         fw, fh = font_metrics(cur.font)
         if kind == "coords" and len(a) >= 9:
             cur.coords = [float(v) for v in a[2:9]]
@@ -261,6 +272,7 @@ def parse(path_or_text, is_text=False):
                 cur.boxes.append(Box("obj", box_rect("obj", x, y, label, width_c, fw, fh),
                                      cur.count, label, cur))
             child.box = cur.boxes[-1]
+            child.box.child = child
             cur.count += 1
             continue
         if kind in ("obj", "msg", "text", "floatatom", "symbolatom", "listbox"):

@@ -1,15 +1,19 @@
 """Compares the boxes the real Pd GUI drew (the .items files tests/e2e/lib/gui/
 niwshots-plugin.tcl writes) with the rectangles patches/gen/pdbox.py computes, so the
 layout test's metrics are the GUI's: every object and message box's border within 3 pixels,
-every comment's text inside its computed rectangle (3 pixels' slack), and no scroll bars
-(the canvas as large as the window the file asks for).
+every comment's text inside its computed rectangle (3 pixels' slack), every object's inlet
+and outlet counts and every wire's two end points exactly as patches/gen/pdwires.py
+computes them, and no scroll bars (the canvas as large as the window the file asks for).
 Usage: gui_compare.py OUT_DIR FILE.pd...   (one line per mismatch; exit 1 if any)
 """
+import collections
 import os
+import re
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "patches", "gen"))
 import pdbox  # noqa: E402
+import pdwires  # noqa: E402
 
 SLACK = 3
 # boxes of more than this many characters (lists of 144 numbers) are left out: the GUI draws
@@ -43,6 +47,10 @@ def norm(text):
 
 def main(out, files):
     problems, compared = [], 0
+    # the GUI's own font metrics (Pd's nominal ones are the most it may measure)
+    fonts = os.path.join(out, "fonts.txt")
+    if os.path.exists(fonts):
+        pdbox.set_metrics(open(fonts).read().split())
     for f in files:
         base = os.path.splitext(os.path.basename(f))[0]
         path = os.path.join(out, base + ".items")
@@ -62,18 +70,27 @@ def main(out, files):
                             f"{top.window[1]} window: scroll bars (the boxes reach too far)")
         # the GUI tags a box's text item T and its outline TR: pair them, then match the
         # file's boxes and comments to the drawn ones by their text
-        texts, outlines, comments_drawn = {}, {}, []
+        texts, outlines, comments_drawn, io = {}, {}, [], {}
+        cords = collections.Counter()
         for (t, bbox, tags, text) in items:
             words = tags.split()
             if not words or not bbox:
                 continue
+            if t == "rectangle" and len(words) > 1 and words[1] in ("inlet", "outlet"):
+                m = re.fullmatch(r"(.*)([io])(\d+)", words[0])
+                if m:
+                    k = io.setdefault(m.group(1), [0, 0])
+                    side = 0 if m.group(2) == "i" else 1
+                    k[side] = max(k[side], int(m.group(3)) + 1)
+            if t == "line" and "cord" in words:
+                cords[tuple(int(round(float(v))) for v in text.split())] += 1
             if t == "text" and len(words) > 1 and words[1] in ("obj", "msg"):
                 texts[words[0]] = text
             elif t == "line" and words[0].endswith("R") and len(words) > 1 and words[1] in ("obj", "msg"):
                 outlines[words[0][:-1]] = bbox
             elif t == "text" and len(words) > 2 and words[1:3] == ["text", "text"]:
                 comments_drawn.append((bbox, text))
-        drawn_boxes = [(norm(texts[k]), outlines[k]) for k in outlines if k in texts]
+        drawn_boxes = [(norm(texts[k]), outlines[k], tuple(io.get(k, (0, 0)))) for k in outlines if k in texts]
         ref = next((c for c in pdbox.canvases(top) if c.name == "reference"), None)
         ref_items = os.path.join(out, base + "-reference.items")
         if ref is not None and os.path.exists(ref_items):
@@ -99,6 +116,27 @@ def main(out, files):
             if any(abs(u - v) > SLACK for u, v in zip(b.rect, bbox)):
                 problems.append(f"{f}: [{b.text[:30]}] computed {tuple(int(v) for v in b.rect)}, drawn "
                                 f"{tuple(int(v) for v in bbox)}")
+            want = pdwires.iolets(b, os.path.dirname(f))
+            if want is not None and tuple(want) != hit[2]:
+                problems.append(f"{f}: [{b.text[:30]}] has {hit[2][0]} inlets and {hit[2][1]} outlets in the "
+                                f"GUI, {want[0]} and {want[1]} in patches/gen/pdwires.py")
+        # the wires: each computed one drawn with the same end points, none drawn besides
+        for c in top.wires:
+            seg = pdwires.wire(top, c, os.path.dirname(f))
+            if isinstance(seg, str):
+                problems.append(f"{f}: {seg}")
+                continue
+            key = seg[0] + seg[1]
+            compared += 1
+            if cords[key] > 0:
+                cords[key] -= 1
+                continue
+            near = min(cords.elements(), default=None,
+                       key=lambda d: sum(abs(u - v) for u, v in zip(d, key)))
+            problems.append(f"{f}: the wire {c[0]}:{c[1]} -> {c[2]}:{c[3]} computed {key}, the nearest drawn "
+                            f"is {near}")
+        for d in cords.elements():
+            problems.append(f"{f}: the GUI drew a wire {d} that no computed one matches")
         drawn_c = [(norm(t), bb) for bb, t in comments_drawn]
         for b in comments:
             hit = next((d for d in drawn_c if d[0] == norm(b.text)), None)
@@ -114,7 +152,7 @@ def main(out, files):
                                 f"its text drawn at {tuple(int(v) for v in bbox)}")
     for p in problems:
         print("FAIL " + p)
-    print(f"{compared} boxes and comments compared with the GUI's, {len(problems)} mismatches")
+    print(f"{compared} boxes, comments and wires compared with the GUI's, {len(problems)} mismatches")
     return 1 if problems else 0
 
 

@@ -11,6 +11,7 @@ import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "patches", "gen"))
 import pdbox  # noqa: E402
+import pdwires  # noqa: E402
 
 MAX_W, MAX_H = 1280, 800
 SCROLLBAR = 16  # boxes closer than this to the right or bottom edge bring up scroll bars
@@ -25,28 +26,6 @@ def describe(b):
         t = t[:33] + "..."
     x1, y1, x2, y2 = (int(round(v)) for v in b.rect)
     return f"{b.kind} [{t}] at {x1},{y1}-{x2},{y2}"
-
-
-def segment_hits(p, q, r, inset=2):
-    """Whether the segment p-q passes through rectangle r shrunk by `inset` (Liang-Barsky)."""
-    x1, y1, x2, y2 = r[0] + inset, r[1] + inset, r[2] - inset, r[3] - inset
-    if x1 >= x2 or y1 >= y2:
-        return False
-    dx, dy = q[0] - p[0], q[1] - p[1]
-    t0, t1 = 0.0, 1.0
-    for pp, qq in ((-dx, p[0] - x1), (dx, x2 - p[0]), (-dy, p[1] - y1), (dy, y2 - p[1])):
-        if pp == 0:
-            if qq < 0:
-                return False
-        else:
-            t = qq / pp
-            if pp < 0:
-                t0 = max(t0, t)
-            else:
-                t1 = min(t1, t)
-            if t0 > t1:
-                return False
-    return t1 - t0 > 1e-9
 
 
 def check_canvas(c, where, warnings):
@@ -71,26 +50,19 @@ def check_canvas(c, where, warnings):
         for b in things[i + 1:]:
             if overlap(a.rect, b.rect) and not allowed(a, b):
                 problems.append(f"{title}: {describe(a)} overlaps {describe(b)}")
-    # wires: from the source's bottom edge to the sink's top edge, through no third box
-    by_index = {b.index: b for b in c.boxes}
-    solid = [b for b in c.boxes + c.labels if b.kind != "cnv"]
-    for (src, outlet, dst, inlet) in c.wires:
-        s, d = by_index.get(src), by_index.get(dst)
-        if s is None or d is None:
-            continue
-        p = (s.rect[0] + 4, s.rect[3])
-        q = (d.rect[0] + 4, d.rect[1])
-        # the exact iolet positions need the objects' iolet counts; the left edges bound them
-        # from the left, the right edges from the right: a box hit by both lines is crossed
-        p2 = (s.rect[2] - 4, s.rect[3])
-        q2 = (d.rect[2] - 4, d.rect[1])
-        for b in solid:
-            if b.index in (src, dst):
-                continue
-            if segment_hits(p, q, b.rect) and segment_hits(p2, q2, b.rect) \
-                    and segment_hits(p, q2, b.rect) and segment_hits(p2, q, b.rect):
-                warnings.append(f"{title}: the wire {src}:{outlet} -> {dst}:{inlet} runs through {describe(b)}")
-                break
+    # wires: from the outlet's middle to the inlet's (patches/gen/pdwires.py), through no
+    # third box, comment, GUI or label (grazing counts)
+    hits, bad = pdwires.crossings(c, os.path.dirname(where))
+    for (connect, reason) in bad:
+        problems.append(f"{title}: {reason}")
+    seen = set()
+    for (connect, b) in hits:
+        if connect not in seen:
+            seen.add(connect)
+            src, outlet, dst, inlet = connect
+            by = {x.index: x for x in c.boxes}
+            warnings.append(f"{title}: the wire {src}:{outlet} -> {dst}:{inlet} from [{by[src].text[:24]}] runs "
+                            f"through {describe(b)}")
     return problems
 
 

@@ -34,6 +34,12 @@ proc ::niwshots::toplevels {} {
 
 proc ::niwshots::start {} {
     variable queue
+    variable out
+    # the font metrics this GUI measured and told pd (size width height ...): Pd asks for
+    # at most its nominal ones and the fonts installed decide the rest
+    set f [open [file join $out fonts.txt] w]
+    puts $f $::font_measured
+    close $f
     set f [open $::env(NIW_GUI_LIST)]
     foreach line [split [read $f] "\n"] {
         if {[string trim $line] ne ""} { lappend queue $line }
@@ -103,6 +109,10 @@ proc ::niwshots::shoot {name windows demo} {
             set type [$w.c type $id]
             set line "item $k $type [$w.c bbox $id] | [$w.c gettags $id]"
             if {$type eq "text"} { append line " | [string map {"\n" "\\n"} [$w.c itemcget $id -text]]" }
+            # a line (a wire, a box outline): its exact points (its bbox is wider than the line)
+            if {$type eq "line"} {
+                append line " | [$w.c coords $id]"
+            }
             puts $dump $line
         }
         incr k
