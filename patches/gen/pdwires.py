@@ -229,6 +229,9 @@ def wire(canvas, connect, where=None):
 def segment_hits(p, q, r, grow=GRAZE):
     """Whether the segment p-q touches rectangle r grown by `grow` pixels (Liang-Barsky)."""
     x1, y1, x2, y2 = r[0] - grow, r[1] - grow, r[2] + grow, r[3] + grow
+    if (p[0] < x1 and q[0] < x1) or (p[0] > x2 and q[0] > x2) or (p[1] < y1 and q[1] < y1) \
+            or (p[1] > y2 and q[1] > y2):
+        return False
     dx, dy = q[0] - p[0], q[1] - p[1]
     t0, t1 = 0.0, 1.0
     for pp, qq in ((-dx, p[0] - x1), (dx, x2 - p[0]), (-dy, p[1] - y1), (dy, y2 - p[1])):

@@ -38,8 +38,13 @@ patches=(help/*.pd patches/*.pd)
 # a patch with a [pd demo] (its toggle receives NAME-demo) plays it before its screenshot
 for p in "${patches[@]}"; do
   demo=$(basename "$p" .pd)-demo
-  grep -q " $demo " "$p" || demo=
-  echo "$top/$(dirname "$p") $(basename "$p") $demo"
+  grep -q " $demo " "$p" || demo=-
+  # with NIW_GUI_SUBPATCHES=1 its top level's subpatches too (for a look, as NAME--SUB.png)
+  subs=
+  if [ "${NIW_GUI_SUBPATCHES:-0}" = 1 ]; then
+    subs=$(grep -o '^#X restore [0-9-]* [0-9-]* pd [A-Za-z0-9_-]*;' "$p" | sed 's/.* pd //; s/;$//' | grep -vx reference | sort -u | paste -sd, -)
+  fi
+  echo "$top/$(dirname "$p") $(basename "$p") $demo $subs"
 done > "$work/list"
 NIW_GUI_LIST=$work/list NIW_GUI_OUT=$out timeout 120 pd -noprefs -nosound \
   -path "$top/tests/e2e/lib/gui" -path "$top/build/pd" -path "$top/help" -path "$top/patches" \

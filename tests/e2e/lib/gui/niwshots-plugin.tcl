@@ -60,7 +60,9 @@ proc ::niwshots::next {} {
     }
     set item [lindex $queue 0]
     set queue [lrange $queue 1 end]
-    lassign $item dir name demo
+    lassign $item dir name demo subs
+    if {$demo eq "-"} { set demo "" }
+    set ::niwshots::subs [split $subs ","]
     set before [toplevels]
     pdsend "pd open [enquote_path $name] [enquote_path $dir]"
     after 80 [list ::niwshots::wait $name $before -1 0 $demo]
@@ -160,7 +162,17 @@ proc ::niwshots::wait_reference {name windows before lastcount tries} {
     close_patch $name $windows
 }
 
+# the patch's subpatches (the fourth word of its line, names joined by commas), each
+# opened, shot as NAME--SUB.png and closed before the patch closes
 proc ::niwshots::close_patch {name windows} {
+    if {[llength $::niwshots::subs] > 0} {
+        set sub [lindex $::niwshots::subs 0]
+        set ::niwshots::subs [lrange $::niwshots::subs 1 end]
+        set before [toplevels]
+        pdsend "pd-$sub vis 1"
+        after 100 [list ::niwshots::wait_sub $name $windows $sub $before -1 0]
+        return
+    }
     # close the patch's own window (that closes its open subpatches too)
     set top [lindex $windows 0]
     foreach w $windows { if {[string match "$name*" [wm title $w]]} { set top $w } }
@@ -169,3 +181,29 @@ proc ::niwshots::close_patch {name windows} {
 }
 
 after 300 ::niwshots::start
+
+proc ::niwshots::wait_sub {name windows sub before lastcount tries} {
+    variable out
+    set new {}
+    foreach w [toplevels] { if {[lsearch -exact $before $w] < 0} { lappend new $w } }
+    set count 0
+    foreach w $new { incr count [llength [$w.c find all]] }
+    if {([llength $new] == 0 || $count != $lastcount) && $tries < 60} {
+        after 60 [list ::niwshots::wait_sub $name $windows $sub $before $count [expr {$tries + 1}]]
+        return
+    }
+    if {[llength $new] == 0} {
+        lappend ::niwshots::errors "level 1: $name: its \[pd $sub\] did not open"
+    } else {
+        set w [lindex $new 0]
+        update idletasks
+        ::pdtk_canvas::pdtk_canvas_getscroll $w.c
+        update
+        set base "[file rootname $name]--$sub"
+        if {[catch {exec import -window [wm frame $w] [file join $out $base.png]} err]} {
+            lappend ::niwshots::errors "level 1: $name: screenshot of \[pd $sub\] failed: $err"
+        }
+        pdsend "pd-$sub vis 0"
+    }
+    after 50 [list ::niwshots::close_patch $name $windows]
+}
