@@ -295,4 +295,4 @@ m.text(MX, MY + SPAN + 5, "(0 \\, 0) at the bottom left \\, x to the right \\; a
 
 path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "aggregator.pd")
 with open(path, "w") as f:
-    f.write(pdtidy.tidy(m.render(), strict=True))
+    f.write(pdtidy.tidy(m.render(), strict=True, wires=os.environ.get("NIW_UNTANGLE", "1") == "1"))

@@ -304,4 +304,4 @@ m.text(MX, MY + W + 8, "the map: squares of 1 m at zoom 1 (a checkerboard) \\, t
 
 path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "map-navigation.pd")
 with open(path, "w") as f:
-    f.write(pdtidy.tidy(m.render(), strict=True))
+    f.write(pdtidy.tidy(m.render(), strict=True, wires=os.environ.get("NIW_UNTANGLE", "1") == "1"))

@@ -259,4 +259,4 @@ m.text(MX, MY + LINES * CH + 8, "red: a step on line 1 or 2 (level 3) \\, orange
 
 path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "pavement-alarm.pd")
 with open(path, "w") as f:
-    f.write(pdtidy.tidy(m.render(), strict=True))
+    f.write(pdtidy.tidy(m.render(), strict=True, wires=os.environ.get("NIW_UNTANGLE", "1") == "1"))

@@ -156,8 +156,9 @@ def fit(c, recs, min_w=0, min_h=0):
     set_window(recs, c.rec, w, h)
 
 
-def tidy(text, fit_windows=True, room=0, strict=False):
-    """The patch text with every canvas settled and (fit_windows) its windows fitted;
+def tidy(text, fit_windows=True, room=0, strict=False, wires=True):
+    """The patch text with every canvas settled, (wires) its boxes moved off the wires
+    (pduntangle.py) and (fit_windows) its windows fitted;
     room: extra pixels below the [pd reference] (for entries still to come). strict: the
     top canvas of a patch whose drawing moves boxes to absolute positions (the maps) must
     not be settled: raise naming the boxes that overlap instead."""
@@ -171,6 +172,9 @@ def tidy(text, fit_windows=True, room=0, strict=False):
         settle(c, recs)
         if strict and c is top and recs != before:
             raise ValueError(f"[{c.path()}]: boxes overlap:\n  " + "\n  ".join(pairs[:6]))
+    if wires:
+        import pduntangle
+        recs = records(pduntangle.untangle(join(recs)))
     if fit_windows:
         top = pdbox.parse(join(recs), is_text=True)
         for c in pdbox.canvases(top):

@@ -34,7 +34,8 @@ export DISPLAY=:$(head -n 1 "$work/display")
 
 rm -rf "$out"
 mkdir -p "$out"
-patches=(help/*.pd patches/*.pd)
+# NIW_GUI_PATCHES="a.pd b.pd": only those (while working on them)
+patches=(${NIW_GUI_PATCHES:-help/*.pd patches/*.pd})
 # a patch with a [pd demo] (its toggle receives NAME-demo) plays it before its screenshot
 for p in "${patches[@]}"; do
   demo=$(basename "$p" .pd)-demo
