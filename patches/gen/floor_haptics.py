@@ -96,8 +96,9 @@ with open(os.path.join(here, "..", "floor-haptics-tile.pd"), "w") as f:
 
 # ---------------------------------------------------------------- the equaliser subpatch
 # 36 [r~] in a staircase down to the right, each straight above its inlet of the
-# equaliser (a wire never passes a box); the equaliser's 36 outlets straight above the
-# inlets of [dac~] and, through it, of [writesf~].
+# equaliser (a wire never passes a box); the equaliser's 36 outlets fan out to [writesf~]
+# on the left and [dac~] on the right, side by side below it (each half as wide: the
+# wires to one pass above the other).
 BAR_X, BAR_CHARS = 190, 155
 bar_w = BAR_CHARS * CHAR_W + 4
 
@@ -145,17 +146,16 @@ rec.wire(r_tba, 1, r_open)
 rec.chain(r_open, r_trim, r_out)
 rec.wire(r_tba, 0, r_start)
 rec.wire(r_start, 0, r_out)
-e.text(10, Y - 150, "the messages in (open it):", 30)
+e.text(10, Y - 150, "the messages in (open it):", 28)
 msgs = e.sub(10, Y - 110, "eq-messages", ctl)
 fb = e.obj(BAR_X, Y, f"niw/fbeq~ -channels {TILES} 64 band 1, f {BAR_CHARS}")
 e.wire(msgs, 0, fb)
 for k, r in enumerate(rs):
     e.wire(r, 0, fb, k)
-# outlets: 36 signals then the status outlet -> the dac~ and writesf~ inlets under them
-out_w = (bar_w - 7) * (TILES - 1) // TILES + 7
-out_chars = (out_w - 4) // CHAR_W
-dac = e.obj(BAR_X, Y + 35, "dac~ " + " ".join(str(k + 1) for k in range(TILES)) + f", f {out_chars}")
-wsf = e.obj(BAR_X, Y + 70, f"writesf~ {TILES}, f {out_chars}")
+# outlets: 36 signals then the status outlet -> the writesf~ and dac~ inlets below
+half_chars = (bar_w // 2 - 40) // CHAR_W
+wsf = e.obj(BAR_X, Y + 70, f"writesf~ {TILES}, f {half_chars}")
+dac = e.obj(BAR_X + bar_w // 2 + 40, Y + 70, "dac~ " + " ".join(str(k + 1) for k in range(TILES)) + f", f {half_chars}")
 pst = e.obj(io_x(BAR_X, bar_w, TILES + 1, TILES), Y + 35, "print floor-haptics-eq")
 e.wire(fb, TILES, pst)
 for k in range(TILES):
@@ -197,7 +197,7 @@ op = m.obj(X, Y + 75, "list trim")
 rss = m.obj(X + 160, Y + 75, "r floor-haptics-status")
 mst = m.msg(X + 160, Y + 100, "status")
 rfs = m.obj(X + 300, Y + 100, "r floor-haptics-filter")
-rrt = m.obj(X + 440, Y + 100, "r \\$0-rate")
+rrt = m.obj(X + 460, Y + 100, "r \\$0-rate")
 fl = m.obj(X, Y + 165, "niw/floor")
 rtl = m.obj(X, Y + 195, "route tiles")
 stl = m.obj(X, Y + 225, "s \\$0-tiles")
