@@ -102,7 +102,11 @@ for side, k in (("left", 0), ("right", 1)):
     s.wire(cnt, 0, inc)
     s.wire(inc, 0, cnt, 1)
     s.wire(cnt, 0, name)
-    s.wire(name, 0, snd, 1)
+    # the dot's name to [send]'s right inlet by name, around the expr
+    sname = s.obj(x + 400, CY + 125, f"s \\$0-dotname-{side}")
+    rname = s.obj(x + 100, CY + 225, f"r \\$0-dotname-{side}")
+    s.wire(name, 0, sname)
+    s.wire(rname, 0, snd, 1)
     s.wire(pair, 0, ex)
     s.wire(ex, 1, pk, 1)
     s.wire(ex, 0, pk, 0)

@@ -81,7 +81,8 @@ for k, (name, factor) in enumerate(ZOOM.items()):
     m.wire(up, 1, start, 1)
     m.wire(up, 2, end, 1)
     m.wire(tl, 0, start)
-    m.wire(lb, 0, minus1)
+    lbk = m.obj(x + 40, 430, "loadbang")  # no match yet: any start is later
+    m.wire(lbk, 0, minus1)
     m.wire(minus1, 0, newer, 1)
     m.wire(start, 0, newer)
     m.wire(newer, 0, sel)
