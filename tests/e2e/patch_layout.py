@@ -1,9 +1,11 @@
 """The layout of every help and application patch as Pd 0.53 draws it (patches/gen/pdbox.py):
 no two boxes, comments, GUI objects or labels overlap, every window (top level, subpatch,
 abstraction) is at most 1280 x 800 and holds all of its boxes with room for the scroll
-bars Tk would otherwise show; a wire that runs through a
-box it does not connect is reported (WARN). A canvas ([cnv]) may lie under what it wholly contains if it is
-drawn first (a panel); canvases may overlap each other (cells, grid lines).
+bars Tk would otherwise show; no wire runs through (or grazes, within 1 pixel) a box,
+comment, GUI object or label other than its own two ends, its ends placed where Pd 0.53
+draws them (patches/gen/pdwires.py). A canvas ([cnv]) may lie under what it wholly contains
+if it is drawn first (a panel) and under wires; canvases may overlap each other (cells,
+grid lines).
 Usage: patch_layout.py FILE.pd...   (prints one line per problem; exit 1 if any)
 """
 import os
@@ -28,7 +30,7 @@ def describe(b):
     return f"{b.kind} [{t}] at {x1},{y1}-{x2},{y2}"
 
 
-def check_canvas(c, where, warnings):
+def check_canvas(c, where):
     problems = []
     w, h = c.window
     title = f"{where} [{c.path()}]"
@@ -61,27 +63,23 @@ def check_canvas(c, where, warnings):
             seen.add(connect)
             src, outlet, dst, inlet = connect
             by = {x.index: x for x in c.boxes}
-            warnings.append(f"{title}: the wire {src}:{outlet} -> {dst}:{inlet} from [{by[src].text[:24]}] runs "
+            problems.append(f"{title}: the wire {src}:{outlet} -> {dst}:{inlet} from [{by[src].text[:24]}] runs "
                             f"through {describe(b)}")
     return problems
 
 
 def main(files):
-    problems, warnings = [], []
+    problems = []
     for f in files:
         top = pdbox.parse(f)
         if top is None:
             problems.append(f"{f}: not a Pd patch")
             continue
         for c in pdbox.canvases(top):
-            problems += check_canvas(c, f, warnings)
+            problems += check_canvas(c, f)
     for p in problems:
         print("FAIL " + p)
-    # wires through boxes are reported, not yet failed: the help patches' columns of
-    # messages into one object still need restacking
-    for w in warnings:
-        print("WARN " + w)
-    print(f"{len(files)} patches, {len(problems)} layout problems, {len(warnings)} wires through boxes")
+    print(f"{len(files)} patches, {len(problems)} layout problems")
     return 1 if problems else 0
 
 
