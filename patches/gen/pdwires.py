@@ -20,22 +20,22 @@ import pdbox
 IOWIDTH, IOMIDDLE = 7, 3
 GRAZE = 1  # a wire this close to a box's edge is drawn touching it
 
-# (inlets, outlets) of classes whose counts do not depend on their arguments
+# (inlets, outlets) of classes whose counts do not depend on their arguments (only those
+# checked against the GUI: add a class here when a patch uses it, the GUI test confirms it)
 _FIXED = {
     (2, 1): "* / + - == != > < >= <= && || % mod div max min pow atan2 "
             "*~ /~ +~ -~ max~ min~ pow~ f i int symbol metro delay del timer spigot until "
-            "line line~ lop~ hip~ osc~ phasor~ tabwrite tabwrite~ vd~ delread~ delread4~ "
-            "list_append list_prepend text_get".split(),
+            "line~ lop~ hip~ osc~ phasor~ tabread4~ list_append list_prepend text_get".split(),
     (1, 1): "bang b change noise~ sig~ snapshot~ env~ makefilename oscformat oscparse abs sqrt "
-            "exp log mtof ftom dbtorms rmstodb wrap wrap~ abs~ sqrt~ tabread tabread4 tabread~ "
-            "tabread4~ list_trim list_length list_fromsymbol list_tosymbol text_define text_size "
-            "array_define v value".split(),
+            "exp log mtof ftom dbtorms rmstodb wrap wrap~ abs~ sqrt~ tabread list_trim "
+            "list_length list_fromsymbol list_tosymbol text_define text_size array_define v "
+            "value tabread~".split(),
     (0, 1): "loadbang inlet inlet~ catch~".split(),
-    (1, 0): "print outlet outlet~ throw~".split(),
+    (1, 0): "print outlet outlet~ throw~ tabwrite~".split(),
     (2, 2): "moses list_store".split(),
     (3, 1): "vline~ bp~".split(),
     (2, 3): "list_split".split(),
-    (1, 2): "netsend tabplay~".split(),
+    (1, 2): "netsend tabplay~ soundfiler".split(),
     (3, 0): "array_set".split(),
 }
 IOLETS = {name: io for io, names in _FIXED.items() for name in names}
