@@ -73,7 +73,7 @@ gety = s.obj(400, 350, "v \\$0-vy")
 tg = s.obj(200, 320, "t b b b")
 # the squares' size and the first square's index: L = 2^-floor(log2 z) m, scale = PX z
 # pixels per metre; i0 = floor((vx - HALF/scale) / L), j0 likewise
-geo = s.obj(200, 410, f"expr pow(2 \\, -floor(log(max($f1 \\, 0.001)) / log(2))) \\; {PX} * max($f1 \\, 0.001)")
+geo = s.obj(200, 395, f"expr pow(2 \\, -floor(log(max($f1 \\, 0.001)) / log(2))) \\; {PX} * max($f1 \\, 0.001)")
 idx = s.obj(200, 455, "expr floor(($f3 - " + str(HALF) + " / $f2) / $f1) \\; floor(($f4 - " + str(HALF) +
             " / $f2) / $f1) \\; $f1 \\; $f2 \\; $f3 \\; $f4")
 pk = s.obj(200, 565, "pack f f f f f f")
@@ -98,7 +98,7 @@ un = s.obj(10, 410, "until")
 cnt = s.obj(10, 440, "f")
 inc = s.obj(50, 440, "+ 1")
 tk = s.obj(10, 470, "t f b")
-pre = s.obj(470, 450, "list append")
+pre = s.obj(470, 455, "list append")
 s.wire(tick, 0, zero)
 s.wire(tick, 0, n)
 s.wire(zero, 0, cnt, 1)
@@ -106,43 +106,45 @@ s.chain(n, un, cnt, inc)
 s.wire(inc, 0, cnt, 1)
 s.wire(cnt, 0, tk)
 s.wire(tk, 1, store)
-s.wire(store, 0, pre, 1)
-s.wire(tk, 0, pre)
+# the square's index and the view's geometry to [list append] above the drawing, by name
+sgeo = s.obj(200, 625, "s \\$0-geometry")
+rgeo = s.obj(700, 420, "r \\$0-geometry")
+ssq = s.obj(10, 520, "s \\$0-square")
+rsq = s.obj(600, 420, "r \\$0-square")
+s.wire(store, 0, sgeo)
+s.wire(rgeo, 0, pre, 1)
+s.wire(tk, 0, ssq)
+s.wire(rsq, 0, pre)
 sq = s.obj(470, 480, (
     f"expr {MX + HALF} + (($f2 + ($f1 % {S})) * $f4 - $f6) * $f5 \\; "
     f"{MY + HALF} - (($f3 + int($f1 / {S}) + 1) * $f4 - $f7) * $f5 \\; "
     f"$f4 * $f5 \\; "
-    f"abs(($f2 + $f3 + ($f1 % {S}) + int($f1 / {S})) % 2) \\; $f1, f 88"))
+    f"$f1 \\; abs(($f2 + $f3 + ($f1 % {S}) + int($f1 / {S})) % 2), f 88"))
 # clipped to the window; off it: a point in its corner
 OFF = f"$f1 > {MX + W} || $f2 > {MY + W} || $f1 + $f3 < {MX} || $f2 + $f3 < {MY}"
 vis = s.obj(470, 575, f"expr if({OFF} \\, {MX} \\, max($f1 \\, {MX})) \\; "
                      f"if({OFF} \\, {MY} \\, max($f2 \\, {MY})) \\; "
                      f"if({OFF} \\, 1 \\, max(1 \\, min($f1 + $f3 \\, {MX + W}) - max($f1 \\, {MX}))) \\; "
-                     f"if({OFF} \\, 1 \\, max(1 \\, min($f2 + $f3 \\, {MY + W}) - max($f2 \\, {MY}))), f 110")
+                     f"if({OFF} \\, 1 \\, max(1 \\, min($f2 + $f3 \\, {MY + W}) - max($f2 \\, {MY}))), f 60")
 s.wire(pre, 0, sq)
 s.wire(sq, 0, vis, 0)
 s.wire(sq, 1, vis, 1)
 s.wire(sq, 2, vis, 2)
-pk3 = s.obj(470, 665, "pack f f f f s")
-mv = s.msg(470, 695, "pos \\$1 \\$2 \\, vis_size \\$3 \\$4 \\, color \\$5")
-snd = s.obj(470, 725, "send")
-col = s.obj(800, 665, "sel 0")
-c0 = s.msg(800, 695, "symbol #e8dcc0")
-c1 = s.msg(920, 695, "symbol #a8c090")
-mk = s.obj(850, 450, "makefilename \\$0-square-%d")
-# right to left: the name, the colour, then the place
-s.wire(sq, 4, mk)
-s.wire(mk, 0, snd, 1)
-s.wire(sq, 3, col)
-s.wire(col, 0, c0)
-s.wire(col, 1, c1)
-s.wire(c0, 0, pk3, 4)
-s.wire(c1, 0, pk3, 4)
+# right to left: the colour (a line of a [text] kept with the patch), the name, then the place
+s.obj(1080, 450, "text define -k \\$0-colours;\n#A set #e8dcc0 \\; #a8c090 \\;")
+col = s.obj(1120, 600, "text get \\$0-colours")
+mk = s.obj(930, 600, "makefilename \\$0-square-%d")
+pk3 = s.obj(930, 715, "pack f f f f s s")
+mv = s.msg(930, 745, "\\; \\$6 pos \\$1 \\$2 \\, vis_size \\$3 \\$4 \\, color \\$5")
+s.wire(sq, 4, col)
+s.wire(sq, 3, mk)
+s.wire(col, 0, pk3, 4)
+s.wire(mk, 0, pk3, 5)
 s.wire(vis, 3, pk3, 3)
 s.wire(vis, 2, pk3, 2)
 s.wire(vis, 1, pk3, 1)
 s.wire(vis, 0, pk3, 0)
-s.chain(pk3, mv, snd)
+s.chain(pk3, mv)
 
 # ---------------------------------------------------------------- the chain (subpatch)
 ch = Canvas("#N canvas 60 60 900 700 chain 0;")
@@ -221,7 +223,7 @@ ch.wire(mrl, 0, prn)
 # home: the view back to the origin, zoom 1 (the navigator's own zoom too)
 rh = ch.obj(X + 450, Y + 470, "r map-navigation-home")
 th = ch.obj(X + 450, Y + 500, "t b b")
-mh = ch.msg(X + 540, Y + 530, "reset")
+mh = ch.msg(X + 560, Y + 500, "reset")
 zx = ch.msg(X + 450, Y + 560, "0")
 svx = ch.obj(X + 450, Y + 590, "v \\$0-vx")
 svy = ch.obj(X + 540, Y + 590, "v \\$0-vy")
@@ -304,4 +306,4 @@ m.text(MX, MY + W + 8, "the map: squares of 1 m at zoom 1 (a checkerboard) \\, t
 
 path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "map-navigation.pd")
 with open(path, "w") as f:
-    f.write(pdtidy.tidy(m.render(), strict=True))
+    f.write(pdtidy.tidy(m.render(), strict=True, wires=os.environ.get("NIW_UNTANGLE", "1") == "1"))

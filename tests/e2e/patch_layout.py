@@ -1,9 +1,11 @@
 """The layout of every help and application patch as Pd 0.53 draws it (patches/gen/pdbox.py):
 no two boxes, comments, GUI objects or labels overlap, every window (top level, subpatch,
 abstraction) is at most 1280 x 800 and holds all of its boxes with room for the scroll
-bars Tk would otherwise show; a wire that runs through a
-box it does not connect is reported (WARN). A canvas ([cnv]) may lie under what it wholly contains if it is
-drawn first (a panel); canvases may overlap each other (cells, grid lines).
+bars Tk would otherwise show; no wire runs through (or grazes, within 1 pixel) a box,
+comment, GUI object or label other than its own two ends, its ends placed where Pd 0.53
+draws them (patches/gen/pdwires.py). A canvas ([cnv]) may lie under what it wholly contains
+if it is drawn first (a panel) and under wires; canvases may overlap each other (cells,
+grid lines).
 Usage: patch_layout.py FILE.pd...   (prints one line per problem; exit 1 if any)
 """
 import os
@@ -11,6 +13,7 @@ import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "patches", "gen"))
 import pdbox  # noqa: E402
+import pdwires  # noqa: E402
 
 MAX_W, MAX_H = 1280, 800
 SCROLLBAR = 16  # boxes closer than this to the right or bottom edge bring up scroll bars
@@ -27,29 +30,7 @@ def describe(b):
     return f"{b.kind} [{t}] at {x1},{y1}-{x2},{y2}"
 
 
-def segment_hits(p, q, r, inset=2):
-    """Whether the segment p-q passes through rectangle r shrunk by `inset` (Liang-Barsky)."""
-    x1, y1, x2, y2 = r[0] + inset, r[1] + inset, r[2] - inset, r[3] - inset
-    if x1 >= x2 or y1 >= y2:
-        return False
-    dx, dy = q[0] - p[0], q[1] - p[1]
-    t0, t1 = 0.0, 1.0
-    for pp, qq in ((-dx, p[0] - x1), (dx, x2 - p[0]), (-dy, p[1] - y1), (dy, y2 - p[1])):
-        if pp == 0:
-            if qq < 0:
-                return False
-        else:
-            t = qq / pp
-            if pp < 0:
-                t0 = max(t0, t)
-            else:
-                t1 = min(t1, t)
-            if t0 > t1:
-                return False
-    return t1 - t0 > 1e-9
-
-
-def check_canvas(c, where, warnings):
+def check_canvas(c, where):
     problems = []
     w, h = c.window
     title = f"{where} [{c.path()}]"
@@ -71,45 +52,34 @@ def check_canvas(c, where, warnings):
         for b in things[i + 1:]:
             if overlap(a.rect, b.rect) and not allowed(a, b):
                 problems.append(f"{title}: {describe(a)} overlaps {describe(b)}")
-    # wires: from the source's bottom edge to the sink's top edge, through no third box
-    by_index = {b.index: b for b in c.boxes}
-    solid = [b for b in c.boxes + c.labels if b.kind != "cnv"]
-    for (src, outlet, dst, inlet) in c.wires:
-        s, d = by_index.get(src), by_index.get(dst)
-        if s is None or d is None:
-            continue
-        p = (s.rect[0] + 4, s.rect[3])
-        q = (d.rect[0] + 4, d.rect[1])
-        # the exact iolet positions need the objects' iolet counts; the left edges bound them
-        # from the left, the right edges from the right: a box hit by both lines is crossed
-        p2 = (s.rect[2] - 4, s.rect[3])
-        q2 = (d.rect[2] - 4, d.rect[1])
-        for b in solid:
-            if b.index in (src, dst):
-                continue
-            if segment_hits(p, q, b.rect) and segment_hits(p2, q2, b.rect) \
-                    and segment_hits(p, q2, b.rect) and segment_hits(p2, q, b.rect):
-                warnings.append(f"{title}: the wire {src}:{outlet} -> {dst}:{inlet} runs through {describe(b)}")
-                break
+    # wires: from the outlet's middle to the inlet's (patches/gen/pdwires.py), through no
+    # third box, comment, GUI or label (grazing counts)
+    hits, bad = pdwires.crossings(c, os.path.dirname(where))
+    for (connect, reason) in bad:
+        problems.append(f"{title}: {reason}")
+    seen = set()
+    for (connect, b) in hits:
+        if connect not in seen:
+            seen.add(connect)
+            src, outlet, dst, inlet = connect
+            by = {x.index: x for x in c.boxes}
+            problems.append(f"{title}: the wire {src}:{outlet} -> {dst}:{inlet} from [{by[src].text[:24]}] runs "
+                            f"through {describe(b)}")
     return problems
 
 
 def main(files):
-    problems, warnings = [], []
+    problems = []
     for f in files:
         top = pdbox.parse(f)
         if top is None:
             problems.append(f"{f}: not a Pd patch")
             continue
         for c in pdbox.canvases(top):
-            problems += check_canvas(c, f, warnings)
+            problems += check_canvas(c, f)
     for p in problems:
         print("FAIL " + p)
-    # wires through boxes are reported, not yet failed: the help patches' columns of
-    # messages into one object still need restacking
-    for w in warnings:
-        print("WARN " + w)
-    print(f"{len(files)} patches, {len(problems)} layout problems, {len(warnings)} wires through boxes")
+    print(f"{len(files)} patches, {len(problems)} layout problems")
     return 1 if problems else 0
 
 

@@ -34,6 +34,12 @@ proc ::niwshots::toplevels {} {
 
 proc ::niwshots::start {} {
     variable queue
+    variable out
+    # the font metrics this GUI measured and told pd (size width height ...): Pd asks for
+    # at most its nominal ones and the fonts installed decide the rest
+    set f [open [file join $out fonts.txt] w]
+    puts $f $::font_measured
+    close $f
     set f [open $::env(NIW_GUI_LIST)]
     foreach line [split [read $f] "\n"] {
         if {[string trim $line] ne ""} { lappend queue $line }
@@ -54,7 +60,9 @@ proc ::niwshots::next {} {
     }
     set item [lindex $queue 0]
     set queue [lrange $queue 1 end]
-    lassign $item dir name demo
+    lassign $item dir name demo subs
+    if {$demo eq "-"} { set demo "" }
+    set ::niwshots::subs [split $subs ","]
     set before [toplevels]
     pdsend "pd open [enquote_path $name] [enquote_path $dir]"
     after 80 [list ::niwshots::wait $name $before -1 0 $demo]
@@ -103,6 +111,10 @@ proc ::niwshots::shoot {name windows demo} {
             set type [$w.c type $id]
             set line "item $k $type [$w.c bbox $id] | [$w.c gettags $id]"
             if {$type eq "text"} { append line " | [string map {"\n" "\\n"} [$w.c itemcget $id -text]]" }
+            # a line (a wire, a box outline): its exact points (its bbox is wider than the line)
+            if {$type eq "line"} {
+                append line " | [$w.c coords $id]"
+            }
             puts $dump $line
         }
         incr k
@@ -150,7 +162,17 @@ proc ::niwshots::wait_reference {name windows before lastcount tries} {
     close_patch $name $windows
 }
 
+# the patch's subpatches (the fourth word of its line, names joined by commas), each
+# opened, shot as NAME--SUB.png and closed before the patch closes
 proc ::niwshots::close_patch {name windows} {
+    if {[llength $::niwshots::subs] > 0} {
+        set sub [lindex $::niwshots::subs 0]
+        set ::niwshots::subs [lrange $::niwshots::subs 1 end]
+        set before [toplevels]
+        pdsend "pd-$sub vis 1"
+        after 100 [list ::niwshots::wait_sub $name $windows $sub $before -1 0]
+        return
+    }
     # close the patch's own window (that closes its open subpatches too)
     set top [lindex $windows 0]
     foreach w $windows { if {[string match "$name*" [wm title $w]]} { set top $w } }
@@ -159,3 +181,29 @@ proc ::niwshots::close_patch {name windows} {
 }
 
 after 300 ::niwshots::start
+
+proc ::niwshots::wait_sub {name windows sub before lastcount tries} {
+    variable out
+    set new {}
+    foreach w [toplevels] { if {[lsearch -exact $before $w] < 0} { lappend new $w } }
+    set count 0
+    foreach w $new { incr count [llength [$w.c find all]] }
+    if {([llength $new] == 0 || $count != $lastcount) && $tries < 60} {
+        after 60 [list ::niwshots::wait_sub $name $windows $sub $before $count [expr {$tries + 1}]]
+        return
+    }
+    if {[llength $new] == 0} {
+        lappend ::niwshots::errors "level 1: $name: its \[pd $sub\] did not open"
+    } else {
+        set w [lindex $new 0]
+        update idletasks
+        ::pdtk_canvas::pdtk_canvas_getscroll $w.c
+        update
+        set base "[file rootname $name]--$sub"
+        if {[catch {exec import -window [wm frame $w] [file join $out $base.png]} err]} {
+            lappend ::niwshots::errors "level 1: $name: screenshot of \[pd $sub\] failed: $err"
+        }
+        pdsend "pd-$sub vis 0"
+    }
+    after 50 [list ::niwshots::close_patch $name $windows]
+}
