@@ -18,13 +18,14 @@
 #include "niw/floor/features.hpp"
 #include "niw/floor/filters.hpp"
 #include "niw/floor/geometry.hpp"
+#include "options.hpp"
 #include "verbs.hpp"
 
 namespace niw::cli {
 
 namespace {
 
-const char kUsage[] = R"(usage: niw contacts [options] FRAMES.csv
+const char kHead[] = R"(usage: niw contacts [options] FRAMES.csv
 
 Reads force frames of the NIW floor (CSV t,s0,...,s143 in newtons, one header line;
 docs/formats.md, the floor; `niw sim floor` writes them) and writes the contacts the data
@@ -35,77 +36,37 @@ by static equilibrium; loaded tiles are grouped into contacts (a foot may rest o
 four tiles), each at the pressure centroid of what it carries, and matched to the previous
 frame's so that an id lasts while its contact stays on the floor. Ids are never reused
 within a run and stay below 2^24.
+)";
 
-  FRAMES.csv          the frames; - for stdin
-  -o OUT              write the CSV to OUT (default: stdout)
-
-Filters:
-  --rate HZ           frame rate for the filters' time constants (default: from the t
-                      column's first two rows, else 100)
-  --median N          spike filter over N frames, odd, 1 to 31; 1 = off (default 3)
-  --lowpass HZ        one-pole low-pass cut-off, below half the rate; 0 = off (default 0)
-  --gate N            sensor values within +-N newtons of 0 become 0; 0 = off (default 0.5)
-  --no-rezero         keep each sensor's raw zero (by default a sensor that reads within
-                      2 N of its offset for 0.5 s is re-zeroed with a 2 s time constant)
-
-Tracker:
-  --threshold N       a tile carrying less than N newtons is part of no contact (default 20)
-  --gate-m M          farthest a contact may move between frames and keep its id, metres
-                      (default 0.35)
-  --max-missing N     frames a contact may vanish and come back with its id (default 2)
-  --help              this text
-
-The median delays the output by (N - 1) / 2 frames. At the end one line on stderr:
-frames, contact rows, ids given. Bad input (a row without 145 values, a value that is
-not a number or not finite) gives a one-line error naming the line and a non-zero exit.
+const char kNotes[] = R"(The settings are [niw/floor]'s and [niw/contacts]' (`niw params floor contacts`). At
+the end one line on stderr: frames, contact rows, ids given. Bad input (a row without 145
+values, a value that is not a number or not finite) gives a one-line error naming the
+line and a non-zero exit.
 )";
 
 struct Options {
     floor::FilterConfig filter;
     floor::ContactConfig tracker;
-    double rate_hz = 0.0;  // 0: from the t column
+    bool rate_given = false;  // else from the t column
     std::string in, out;
 };
 
-Options parse(int argc, char** argv)
+// False when --help was asked for.
+bool parse(int argc, char** argv, Options& o)
 {
-    Options o;
-    bool have_in = false;
-    std::string v;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (take_option(argc, argv, i, "--rate", v)) {
-            o.rate_hz = parse_finite("--rate", v);
-            if (!(o.rate_hz > 0)) throw UsageError{"--rate: '" + v + "' is not a positive frame rate"};
-        } else if (take_option(argc, argv, i, "--median", v)) {
-            const long n = parse_integer("--median", v);
-            if (n < 1 || n > floor::kMaxMedianWindow || n % 2 == 0)
-                throw UsageError{"--median: '" + v + "' is not an odd window of 1 to 31 frames"};
-            o.filter.median_window = static_cast<int>(n);
-        } else if (take_option(argc, argv, i, "--lowpass", v)) {
-            o.filter.lowpass_hz = parse_finite("--lowpass", v);
-        } else if (take_option(argc, argv, i, "--gate", v)) {
-            o.filter.gate_n = parse_finite("--gate", v);
-        } else if (a == "--no-rezero") {
-            o.filter.remove_offsets = false;
-        } else if (take_option(argc, argv, i, "--threshold", v)) {
-            o.tracker.tile_threshold_n = parse_finite("--threshold", v);
-        } else if (take_option(argc, argv, i, "--gate-m", v)) {
-            o.tracker.gate_m = parse_finite("--gate-m", v);
-        } else if (take_option(argc, argv, i, "--max-missing", v)) {
-            const long n = parse_integer("--max-missing", v);
-            if (n < 0 || n > 100000) throw UsageError{"--max-missing: '" + v + "' is not 0 to 100000 frames"};
-            o.tracker.max_missing_frames = static_cast<int>(n);
-        } else if (take_option(argc, argv, i, "-o", v)) {
-            o.out = v;
-        } else {
-            take_input("contacts", a, o.in, have_in);
-        }
-    }
-    if (!have_in) throw UsageError{"no input: give a frames CSV, or - for stdin"};
-    if (const char* why = floor::validate(o.tracker)) throw UsageError{why};
-    // The filter's rate is checked with the others once it is known.
-    return o;
+    CommandLine cl("contacts", kHead, kNotes);
+    cl.input("FRAMES.csv", "the frames; - for stdin")
+        .option("-o", "OUT", "write the CSV to OUT (default: stdout)", [&](const std::string& v) { o.out = v; })
+        .heading("Filters:")
+        .settings(floor::kFilterParams, o.filter, {{"rate_hz", "from the t column's first two rows, else 100"}})
+        .heading("Tracker:")
+        .settings(floor::kContactParams, o.tracker);
+    if (!cl.parse(argc, argv)) return false;
+    o.in = cl.input_path();
+    o.rate_given = cl.given("--rate");
+    CommandLine::check(floor::kContactParams, o.tracker);
+    // The filters are checked once the rate is known.
+    return true;
 }
 
 // Reads the frames CSV line by line; a row is t and the sensors' values.
@@ -136,8 +97,8 @@ private:
 
 int contacts(int argc, char** argv)
 {
-    if (help_requested(argc, argv, kUsage)) return 0;
-    Options o = parse(argc, argv);
+    Options o;
+    if (!parse(argc, argv, o)) return 0;
     const floor::Geometry g = floor::niw_floor();
     std::FILE* in = open_input(o.in);
     FileCloser close_in{in};
@@ -149,9 +110,8 @@ int contacts(int argc, char** argv)
     double t0 = 0.0, t1 = 0.0;
     const bool have_first = reader.row(t0, first);
     const bool have_second = have_first && reader.row(t1, frame);
-    if (o.rate_hz == 0.0) o.rate_hz = have_second && t1 > t0 ? 1.0 / (t1 - t0) : 100.0;
-    o.filter.rate_hz = o.rate_hz;
-    if (const char* why = floor::validate(o.filter)) throw UsageError{why};
+    if (!o.rate_given) o.filter.rate_hz = have_second && t1 > t0 ? 1.0 / (t1 - t0) : 100.0;
+    CommandLine::check(floor::kFilterParams, o.filter);
 
     std::FILE* out = open_output(o.out);
     FileCloser close_out{out};
@@ -192,7 +152,7 @@ int contacts(int argc, char** argv)
         throw std::runtime_error("cannot write '" + (o.out.empty() ? std::string("-") : o.out) +
                                  "': " + std::strerror(errno));
     std::fprintf(stderr, "niw contacts: frames %ld, contact rows %ld, ids %u, rate %g Hz\n", frames, rows,
-                 tracker.next_id() - 1, o.rate_hz);
+                 tracker.next_id() - 1, o.filter.rate_hz);
     return 0;
 }
 

@@ -27,6 +27,7 @@ const Verb kVerbs[] = {
     {"eq design", niw::cli::eq_design, "tile impulse response -> its compensation filter WAV (seed section 4)"},
     {"eq sweep", niw::cli::eq_sweep, "an exponential sine sweep WAV to measure a tile with"},
     {"eq measure", niw::cli::eq_measure, "a tile's recorded response to the sweep -> its impulse response WAV"},
+    {"params", niw::cli::params, "the Pd objects' settings: names, units, defaults, ranges"},
     {"sim tile", niw::cli::sim_tile, "a simulated vibrotactile tile's impulse response at a load -> WAV"},
     // "dtw train" before "dtw": the first verb whose words match runs.
     {"dtw train", niw::cli::dtw_train, "gesture examples -> a template CSV with its threshold"},

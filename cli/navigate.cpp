@@ -13,13 +13,14 @@
 #include "common.hpp"
 #include "csv.hpp"
 #include "niw/gesture/navigate.hpp"
+#include "options.hpp"
 #include "verbs.hpp"
 
 namespace niw::cli {
 
 namespace {
 
-const char kUsage[] = R"(usage: niw navigate --paradigm classic|bezel|sliding|magic-tape [options] CONTACTS.csv
+const char kHead[] = R"(usage: niw navigate --paradigm classic|bezel|sliding|magic-tape [options] CONTACTS.csv
 
 Turns the floor's contact points (CSV t,id,x,y,force, one row per live contact per frame,
 as `niw contacts` writes them) into map navigation, as a paradigm of seed section 2.1
@@ -42,22 +43,12 @@ zoom: the zoom level, 1 at the start, more than 1 zoomed in.
               walker, 3 m/s per metre beyond the tape
   Speeds are capped at --max-speed. Crouch and jump zoom come from the weight gestures
   (patches/weight-gestures.pd), not from contacts.
+)";
 
-  CONTACTS.csv        the contacts; - for stdin
-  -o OUT              write the CSV to OUT (default: stdout)
-  --paradigm NAME     one of the four above (required)
-  --dwell S           how long a foot must stay still to become the pivot (default 1)
-  --radius M          the pivot area's radius (default 0.25)
-  --inertia S         sliding's glide time constant (default 0.8)
-  --tape-inset M      the magic tape's distance from the floor's edges (default 0.35)
-  --max-speed V       the largest pan speed, m/s (default 2)
-  --min-force N       contacts lighter than this are ignored (default 30)
-  --help              this text
-
-At the end one line on stderr: frames, and for bezel and sliding the pivots set. Bad
-input (a row without 5 values, a value that is not a finite number, an id that is not a
-whole number 0..2^24, time going backwards) gives a one-line error naming the line and
-exit status 2.
+const char kNotes[] = R"(The settings are [niw/navigate]'s (`niw params navigate`). At the end one line on
+stderr: frames, and for bezel and sliding the pivots set. Bad input (a row without 5
+values, a value that is not a finite number, an id that is not a whole number 0..2^24,
+time going backwards) gives a one-line error naming the line and exit status 2.
 )";
 
 struct Options {
@@ -67,48 +58,33 @@ struct Options {
     gesture::NavConfig nav;
 };
 
-Options parse(int argc, char** argv)
+// False when --help was asked for.
+bool parse(int argc, char** argv, Options& o)
 {
-    Options o;
-    bool have_in = false;
-    std::string v;
-    for (int i = 1; i < argc; ++i) {
-        const std::string a = argv[i];
-        if (take_option(argc, argv, i, "--paradigm", v)) {
+    CommandLine cl("navigate", kHead, kNotes);
+    cl.input("CONTACTS.csv", "the contacts; - for stdin")
+        .option("-o", "OUT", "write the CSV to OUT (default: stdout)", [&](const std::string& v) { o.out = v; })
+        .option("--paradigm", "NAME", "one of the four above (required)", [&](const std::string& v) {
             if (!gesture::parse_paradigm(v, o.paradigm))
                 throw UsageError{"--paradigm: '" + v + "' is not classic, bezel, sliding or magic-tape"};
             o.have_paradigm = true;
-        } else if (take_option(argc, argv, i, "--dwell", v)) {
-            o.nav.pivot.dwell_s = parse_finite("--dwell", v);
-        } else if (take_option(argc, argv, i, "--radius", v)) {
-            o.nav.pivot.radius_m = parse_finite("--radius", v);
-        } else if (take_option(argc, argv, i, "--inertia", v)) {
-            o.nav.inertia_s = parse_finite("--inertia", v);
-        } else if (take_option(argc, argv, i, "--tape-inset", v)) {
-            o.nav.tape_inset_m = parse_finite("--tape-inset", v);
-        } else if (take_option(argc, argv, i, "--max-speed", v)) {
-            o.nav.max_speed = parse_finite("--max-speed", v);
-        } else if (take_option(argc, argv, i, "--min-force", v)) {
-            o.nav.pivot.min_force_n = parse_finite("--min-force", v);
-        } else if (take_option(argc, argv, i, "-o", v)) {
-            o.out = v;
-        } else {
-            take_input("navigate", a, o.in, have_in);
-        }
-    }
+        })
+        .settings(gesture::kPivotParams, o.nav.pivot)
+        .settings(gesture::kNavParams, o.nav);
+    if (!cl.parse(argc, argv)) return false;
     if (!o.have_paradigm) throw UsageError{"--paradigm: give classic, bezel, sliding or magic-tape"};
-    if (!have_in) throw UsageError{"no input: give a contacts CSV, or - for stdin"};
-    if (const char* why = gesture::validate(o.nav)) throw UsageError{why};
-    return o;
+    o.in = cl.input_path();
+    CommandLine::check(gesture::kNavParams, o.nav);
+    CommandLine::check(gesture::kPivotParams, o.nav.pivot);
+    return true;
 }
-
 
 }  // namespace
 
 int navigate(int argc, char** argv)
 {
-    if (help_requested(argc, argv, kUsage)) return 0;
-    const Options o = parse(argc, argv);
+    Options o;
+    if (!parse(argc, argv, o)) return 0;
     const std::string name = o.in == "-" ? std::string("stdin") : o.in;
     std::FILE* in = open_input(o.in);
     FileCloser close_in{in};

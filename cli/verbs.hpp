@@ -18,5 +18,6 @@ int eq_design(int argc, char** argv);    // niw eq design
 int eq_sweep(int argc, char** argv);     // niw eq sweep
 int eq_measure(int argc, char** argv);   // niw eq measure
 int sim_tile(int argc, char** argv);     // niw sim tile
+int params(int argc, char** argv);       // niw params
 
 }  // namespace niw::cli

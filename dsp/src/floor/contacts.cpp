@@ -16,22 +16,7 @@ constexpr long kNodeBudget = 20000;      // search nodes per component before se
 
 double distance(Point a, Point b) { return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m); }
 
-bool finite_above(double v, double lo) { return std::isfinite(v) && v > lo; }
-
 }  // namespace
-
-const char* validate(const ContactConfig& c)
-{
-    if (!finite_above(c.tile_threshold_n, 0.0)) return "tile_threshold_n must be a force > 0";
-    if (!finite_above(c.gate_m, 0.0)) return "gate_m must be a distance > 0";
-    if (c.max_missing_frames < 0 || c.max_missing_frames > 100000)
-        return "max_missing_frames must be 0 to 100000";
-    if (!finite_above(c.foot_m, 0.0)) return "foot_m must be a distance > 0";
-    if (!finite_above(c.foot_radius_m, 0.0)) return "foot_radius_m must be a distance > 0";
-    if (!finite_above(c.birth_radius_m, 0.0)) return "birth_radius_m must be a distance > 0";
-    if (c.grow_frames < 0 || c.grow_frames > 100000) return "grow_frames must be 0 to 100000";
-    return nullptr;
-}
 
 ContactTracker::ContactTracker(const Geometry& g, const ContactConfig& config) : geometry_(g), config_(config)
 {

@@ -11,26 +11,10 @@ namespace niw::floor {
 
 namespace {
 
-bool finite_at_least(double v, double lo) { return std::isfinite(v) && v >= lo; }
-
 // Below this a decaying low-pass state is flushed to 0: denormal floats are slow on x86.
 constexpr float kFlush = 1e-20f;
 
 }  // namespace
-
-const char* validate(const FilterConfig& c)
-{
-    if (!(std::isfinite(c.rate_hz) && c.rate_hz > 0.0)) return "rate_hz must be a positive frame rate";
-    if (c.median_window < 1 || c.median_window > kMaxMedianWindow || c.median_window % 2 == 0)
-        return "median_window must be odd, 1 to 31 (1 = off)";
-    if (!finite_at_least(c.rezero_below_n, 0.0)) return "rezero_below_n must be a force >= 0";
-    if (!finite_at_least(c.rezero_after_s, 0.0)) return "rezero_after_s must be a time >= 0";
-    if (!finite_at_least(c.rezero_tau_s, 0.0)) return "rezero_tau_s must be a time >= 0";
-    if (!finite_at_least(c.lowpass_hz, 0.0) || !(c.lowpass_hz < c.rate_hz / 2.0))
-        return "lowpass_hz must be >= 0 (0 = off) and below half the frame rate";
-    if (!finite_at_least(c.gate_n, 0.0)) return "gate_n must be a force >= 0";
-    return nullptr;
-}
 
 FrameFilter::FrameFilter(int sensors, const FilterConfig& config) : config_(config)
 {

@@ -6,10 +6,6 @@
 
 namespace niw::gesture {
 
-namespace {
-bool positive(double v) { return std::isfinite(v) && v > 0.0; }
-}  // namespace
-
 const char* paradigm_name(Paradigm p)
 {
     switch (p) {
@@ -29,22 +25,6 @@ bool parse_paradigm(std::string_view name, Paradigm& out)
             return true;
         }
     return false;
-}
-
-const char* validate(const NavConfig& c)
-{
-    if (!positive(c.floor_w_m) || !positive(c.floor_h_m)) return "navigation: the floor's size must be more than 0";
-    if (!positive(c.max_speed)) return "navigation: max speed must be more than 0";
-    if (!positive(c.classic_speed)) return "navigation: the arrows' speed must be more than 0";
-    if (!(std::isfinite(c.zoom_range) && c.zoom_range >= 1.0)) return "navigation: zoom range must be 1 or more";
-    if (!positive(c.bezel_gain) || !positive(c.drag_gain) || !positive(c.tape_gain))
-        return "navigation: gains must be more than 0";
-    if (!positive(c.inertia_s)) return "navigation: inertia must be more than 0 s";
-    if (!(std::isfinite(c.drag_smooth_s) && c.drag_smooth_s >= 0.0)) return "navigation: drag smoothing must be 0 s or more";
-    if (!(std::isfinite(c.drag_start_m) && c.drag_start_m >= 0.0)) return "navigation: the drag start distance must be 0 m or more";
-    if (!(std::isfinite(c.tape_inset_m) && c.tape_inset_m >= 0.0 && 2.0 * c.tape_inset_m < std::min(c.floor_w_m, c.floor_h_m)))
-        return "navigation: the tape's inset must leave room inside the floor";
-    return validate(c.pivot);
 }
 
 std::vector<WidgetSpec> classic_layout(const NavConfig& c)

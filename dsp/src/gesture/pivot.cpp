@@ -5,20 +5,6 @@
 
 namespace niw::gesture {
 
-namespace {
-bool positive(double v) { return std::isfinite(v) && v > 0.0; }
-}  // namespace
-
-const char* validate(const PivotConfig& c)
-{
-    if (!(std::isfinite(c.dwell_s) && c.dwell_s >= 0.0)) return "pivot dwell: seconds, 0 or more";
-    if (!(std::isfinite(c.alone_s) && c.alone_s >= 0.0)) return "pivot alone time: seconds, 0 or more";
-    if (!positive(c.still_m)) return "pivot still distance: metres, more than 0";
-    if (!positive(c.radius_m)) return "pivot radius: metres, more than 0";
-    if (!(std::isfinite(c.min_force_n) && c.min_force_n >= 0.0)) return "pivot minimum force: newtons, 0 or more";
-    return nullptr;
-}
-
 PivotDetector::PivotDetector(const PivotConfig& c, int max_contacts) : max_contacts_(max_contacts)
 {
     if (max_contacts < 1) throw std::invalid_argument("pivot: at least one contact");

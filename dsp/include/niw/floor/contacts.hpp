@@ -26,6 +26,7 @@
 
 #include "niw/floor/features.hpp"
 #include "niw/floor/geometry.hpp"
+#include "niw/util/params.hpp"
 
 namespace niw::floor {
 
@@ -51,7 +52,36 @@ struct ContactConfig {
                                      // until it is dropped, so that its id stays alive
 };
 
-const char* validate(const ContactConfig& config);  // why it is refused, or nullptr
+// The settings as data (niw/util/params.hpp), in the order [niw/contacts]' status lists
+// them: validate(), the object's methods and `niw contacts`' options come from here.
+inline constexpr params::Table<ContactConfig, 8> kContactParams{{
+    {.name = "tile_threshold_n", .pd = "threshold", .cli = "--threshold", .unit = "N", .lo = 0, .lo_open = true,
+     .desc = "a tile carrying less is part of no contact", .real = &ContactConfig::tile_threshold_n},
+    {.name = "gate_m", .pd = "reach", .cli = "--gate-m", .unit = "m", .lo = 0, .lo_open = true,
+     .desc = "the farthest a contact may move between frames and keep its id", .real = &ContactConfig::gate_m},
+    {.name = "max_missing_frames", .pd = "missing", .cli = "--max-missing", .unit = "frames",
+     .kind = params::Kind::integer, .lo = 0, .hi = 100000,
+     .desc = "frames a contact may vanish and come back with its id", .integer = &ContactConfig::max_missing_frames},
+    {.name = "foot_m", .pd = "foot", .cli = "--foot", .unit = "m", .lo = 0, .lo_open = true,
+     .desc = "the farthest apart two tile centroids of one foot can be", .real = &ContactConfig::foot_m},
+    {.name = "foot_radius_m", .pd = "spread", .cli = "--spread", .unit = "m", .lo = 0, .lo_open = true,
+     .desc = "the largest force-weighted spread (rms) of one foot's tiles", .real = &ContactConfig::foot_radius_m},
+    {.name = "hold_missing", .pd = "hold", .cli = "--hold", .kind = params::Kind::flag,
+     .desc = "report a missing contact (force 0, at its last place) until it is dropped, so that its id stays "
+             "alive",
+     .flag = &ContactConfig::hold_missing},
+    {.name = "birth_radius_m", .pd = "birth", .cli = "--birth-spread", .unit = "m", .lo = 0, .lo_open = true,
+     .desc = "the largest spread of tiles loaded together with no contact near (two feet put down at once side "
+             "by side are two contacts)",
+     .real = &ContactConfig::birth_radius_m},
+    {.name = "grow_frames", .pd = "grow", .cli = "--grow", .unit = "frames", .kind = params::Kind::integer,
+     .lo = 0, .hi = 100000,
+     .desc = "frames after its landing a contact may take new tiles anywhere; later only ahead of its roll",
+     .integer = &ContactConfig::grow_frames},
+}};
+
+// Why a configuration is refused (the first setting kContactParams refuses), or nullptr.
+inline const char* validate(const ContactConfig& config) { return params::validate<kContactParams>(config); }
 
 class ContactTracker {
 public:

@@ -10,6 +10,8 @@
 #include <span>
 #include <vector>
 
+#include "niw/util/params.hpp"
+
 namespace niw::floor {
 
 struct FilterConfig {
@@ -23,6 +25,7 @@ struct FilterConfig {
     double gate_n = 0.5;           // values within +-gate_n of 0 become 0 (0 = off)
 };
 
+
 // The longest median window (the history is preallocated for it, so that configure()
 // never allocates).
 inline constexpr int kMaxMedianWindow = 31;
@@ -30,8 +33,37 @@ inline constexpr int kMaxMedianWindow = 31;
 // treated as a dropped reading, like a non-finite one.
 inline constexpr float kMaxReadingN = 1e6f;
 
-// Why a configuration is refused, or nullptr when it is fine.
-const char* validate(const FilterConfig& config);
+// The settings as data (niw/util/params.hpp), in the order [niw/floor]'s status lists them:
+// validate(), the object's methods and `niw contacts`' options come from here.
+inline constexpr params::Table<FilterConfig, 8> kFilterParams{{
+    {.name = "rate_hz", .pd = "rate", .cli = "--rate", .unit = "Hz", .lo = 0, .lo_open = true,
+     .desc = "the frame rate, for the time constants", .real = &FilterConfig::rate_hz},
+    {.name = "median_window", .pd = "median", .cli = "--median", .unit = "frames", .kind = params::Kind::odd,
+     .lo = 1, .hi = kMaxMedianWindow, .off = 1,
+     .desc = "spike filter: the median over this many frames (it delays the output by (N - 1) / 2 frames)",
+     .change = params::Change::rebuild, .integer = &FilterConfig::median_window},
+    {.name = "lowpass_hz", .pd = "lowpass", .cli = "--lowpass", .unit = "Hz", .lo = 0, .off = 0,
+     .desc = "one-pole low-pass cut-off", .real = &FilterConfig::lowpass_hz, .below = [](const FilterConfig& c) { return 0.5 * c.rate_hz; },
+     .below_text = "half the frame rate"},
+    {.name = "gate_n", .pd = "gate", .cli = "--gate", .unit = "N", .lo = 0, .off = 0,
+     .desc = "noise gate: sensor values within +- this of 0 become 0", .real = &FilterConfig::gate_n},
+    {.name = "remove_offsets", .pd = "offsets", .cli = "--no-rezero", .kind = params::Kind::flag,
+     .desc = "subtract each sensor's offset, re-zeroed while the sensor looks unloaded",
+     .flag = &FilterConfig::remove_offsets},
+    {.name = "rezero_below_n", .pd = "band", .cli = "--band", .unit = "N", .lo = 0,
+     .desc = "a sensor reading within this of its offset, for settle seconds, counts as unloaded",
+     .real = &FilterConfig::rezero_below_n},
+    {.name = "rezero_after_s", .pd = "settle", .cli = "--settle", .unit = "s", .lo = 0,
+     .desc = "how long a sensor must read within band of its offset to count as unloaded",
+     .real = &FilterConfig::rezero_after_s},
+    {.name = "rezero_tau_s", .pd = "tau", .cli = "--tau", .unit = "s", .lo = 0,
+     .desc = "the time constant with which an unloaded sensor's offset follows its reading (0: at once)",
+     .real = &FilterConfig::rezero_tau_s},
+}};
+
+// Why a configuration is refused (the first setting kFilterParams refuses, with its
+// range), or nullptr when it is fine.
+inline const char* validate(const FilterConfig& config) { return params::validate<kFilterParams>(config); }
 
 class FrameFilter {
 public:

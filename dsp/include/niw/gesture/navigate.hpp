@@ -26,6 +26,7 @@
 
 #include "niw/gesture/pivot.hpp"
 #include "niw/gesture/widgets.hpp"
+#include "niw/util/params.hpp"
 
 namespace niw::gesture {
 
@@ -48,7 +49,50 @@ struct NavConfig {
     double tape_gain = 3.0;        // (m/s) per metre beyond the tape
     PivotConfig pivot;
 };
-const char* validate(const NavConfig& c);
+// NavConfig's own settings as data (niw/util/params.hpp); its pivot's are kPivotParams.
+inline constexpr params::Table<NavConfig, 12> kNavParams{{
+    {.name = "floor_w_m", .pd = "width", .cli = "--floor-width", .unit = "m", .lo = 0, .lo_open = true,
+     .desc = "the floor's width (x from 0 to it)", .change = params::Change::rebuild, .real = &NavConfig::floor_w_m},
+    {.name = "floor_h_m", .pd = "height", .cli = "--floor-height", .unit = "m", .lo = 0, .lo_open = true,
+     .desc = "the floor's depth (y from 0 to it)", .change = params::Change::rebuild, .real = &NavConfig::floor_h_m},
+    {.name = "max_speed", .pd = "speed", .cli = "--max-speed", .unit = "m/s", .lo = 0, .lo_open = true,
+     .desc = "the largest pan speed", .change = params::Change::rebuild, .real = &NavConfig::max_speed},
+    {.name = "classic_speed", .pd = "arrows", .cli = "--arrow-speed", .unit = "m/s", .lo = 0, .lo_open = true,
+     .desc = "classic: an arrow's pan speed while pressed", .change = params::Change::rebuild,
+     .real = &NavConfig::classic_speed},
+    {.name = "zoom_range", .pd = "zoomrange", .cli = "--zoom-range", .lo = 1,
+     .desc = "classic: the slider zooms from 1/this at its low end to this at its high end",
+     .change = params::Change::rebuild, .real = &NavConfig::zoom_range},
+    {.name = "bezel_gain", .pd = "bezelgain", .cli = "--bezel-gain", .unit = "1/s", .lo = 0, .lo_open = true,
+     .desc = "bezel: pan speed (m/s) per metre of the foot beyond the pivot area", .change = params::Change::rebuild,
+     .real = &NavConfig::bezel_gain},
+    {.name = "drag_gain", .pd = "draggain", .cli = "--drag-gain", .lo = 0, .lo_open = true,
+     .desc = "sliding: the view's speed per unit of the dragging foot's", .change = params::Change::rebuild,
+     .real = &NavConfig::drag_gain},
+    {.name = "inertia_s", .pd = "inertia", .cli = "--inertia", .unit = "s", .lo = 0, .lo_open = true,
+     .desc = "sliding: the glide's time constant once the foot is released", .change = params::Change::rebuild,
+     .real = &NavConfig::inertia_s},
+    {.name = "drag_smooth_s", .pd = "dragsmooth", .cli = "--drag-smooth", .unit = "s", .lo = 0,
+     .desc = "sliding: the time constant of the low-pass on the foot's velocity", .change = params::Change::rebuild,
+     .real = &NavConfig::drag_smooth_s},
+    {.name = "drag_start_m", .pd = "dragstart", .cli = "--drag-start", .unit = "m", .lo = 0,
+     .desc = "sliding: a drag starts once the foot has moved this far from where it landed",
+     .change = params::Change::rebuild, .real = &NavConfig::drag_start_m},
+    {.name = "tape_inset_m", .pd = "tape", .cli = "--tape-inset", .unit = "m", .lo = 0,
+     .desc = "magic tape: its distance from the floor's edges", .change = params::Change::rebuild,
+     .real = &NavConfig::tape_inset_m,
+     .below = [](const NavConfig& c) { return 0.5 * (c.floor_w_m < c.floor_h_m ? c.floor_w_m : c.floor_h_m); },
+     .below_text = "half the floor's smaller side"},
+    {.name = "tape_gain", .pd = "tapegain", .cli = "--tape-gain", .unit = "1/s", .lo = 0, .lo_open = true,
+     .desc = "magic tape: pan speed (m/s) per metre of the walker beyond the tape", .change = params::Change::rebuild,
+     .real = &NavConfig::tape_gain},
+}};
+// The first of NavConfig's settings or its pivot's refused, or nullptr.
+inline const char* validate(const NavConfig& c)
+{
+    if (const char* why = params::validate<kNavParams>(c)) return why;
+    return validate(c.pivot);
+}
 
 // The classic layout (seed Figure 2.1): arrows left, a slider right. Widget names:
 // north, south, east, west (0.26 m squares one sixth of the floor out from (w/4, h/2)),

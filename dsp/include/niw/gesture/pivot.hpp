@@ -14,6 +14,8 @@
 #include <span>
 #include <vector>
 
+#include "niw/util/params.hpp"
+
 namespace niw::gesture {
 
 // One contact point of a frame (docs/formats.md, the floor: t,id,x,y,force): a cursor.
@@ -29,7 +31,22 @@ struct PivotConfig {
     double radius_m = 0.25;    // the pivot area around it (the bezel's circle)
     double min_force_n = 30.0; // lighter contacts are ignored (a toe brushing the floor)
 };
-const char* validate(const PivotConfig& c);  // why it is refused, or nullptr
+// The settings as data (niw/util/params.hpp), in the order [niw/pivot]'s status lists them.
+inline constexpr params::Table<PivotConfig, 5> kPivotParams{{
+    {.name = "dwell_s", .pd = "dwell", .cli = "--dwell", .unit = "s", .lo = 0,
+     .desc = "how long a foot must stay still to become the pivot", .real = &PivotConfig::dwell_s, .arg = 1},
+    {.name = "alone_s", .pd = "alone", .cli = "--alone", .unit = "s", .lo = 0,
+     .desc = "and how long it must have been the only contact on the floor", .real = &PivotConfig::alone_s},
+    {.name = "still_m", .pd = "still", .cli = "--still", .unit = "m", .lo = 0, .lo_open = true,
+     .desc = "still: within this distance of where it settled (beyond it the pivot is released)",
+     .real = &PivotConfig::still_m},
+    {.name = "radius_m", .pd = "radius", .cli = "--radius", .unit = "m", .lo = 0, .lo_open = true,
+     .desc = "the pivot area's radius around it", .real = &PivotConfig::radius_m, .arg = 2},
+    {.name = "min_force_n", .pd = "force", .cli = "--min-force", .unit = "N", .lo = 0,
+     .desc = "contacts lighter than this are ignored (a toe brushing the floor)", .real = &PivotConfig::min_force_n},
+}};
+// Why a configuration is refused, or nullptr.
+inline const char* validate(const PivotConfig& c) { return params::validate<kPivotParams>(c); }
 
 struct Pivot {
     bool active = false;
