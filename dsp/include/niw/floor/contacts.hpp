@@ -60,7 +60,7 @@ inline constexpr params::Table<ContactConfig, 8> kContactParams{{
     {.name = "gate_m", .pd = "reach", .cli = "--gate-m", .unit = "m", .lo = 0, .lo_open = true,
      .desc = "the farthest a contact may move between frames and keep its id", .real = &ContactConfig::gate_m},
     {.name = "max_missing_frames", .pd = "missing", .cli = "--max-missing", .unit = "frames",
-     .kind = params::Kind::integer, .lo = 0, .hi = 100000,
+     .kind = params::Kind::integer, .lo = 0, .hi = 1000,
      .desc = "frames a contact may vanish and come back with its id", .integer = &ContactConfig::max_missing_frames},
     {.name = "foot_m", .pd = "foot", .cli = "--foot", .unit = "m", .lo = 0, .lo_open = true,
      .desc = "the farthest apart two tile centroids of one foot can be", .real = &ContactConfig::foot_m},
