@@ -5,11 +5,12 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "niw/util/math.hpp"
+
 namespace niw::fusion {
 
 namespace {
 bool positive(double v) { return std::isfinite(v) && v > 0.0; }
-double wrap(double a) { return std::remainder(a, 2.0 * std::numbers::pi); }
 }  // namespace
 
 const char* validate(const FusionConfig& c)
@@ -80,7 +81,7 @@ void FootFusion::predict(double t)
     Eigen::Matrix2d Qy;
     Qy << b * dt * dt * dt * dt / 4.0, b * dt * dt * dt / 2.0, b * dt * dt * dt / 2.0, b * dt * dt;
     yaw_ = Fy * yaw_;
-    yaw_(0) = wrap(yaw_(0));
+    yaw_(0) = math::wrap_angle(yaw_(0));
     Py_ = Fy * Py_ * Fy.transpose() + Qy;
 }
 
@@ -99,8 +100,8 @@ void FootFusion::update_yaw(double yaw, double sigma)
 {
     const double s = Py_(0, 0) + sigma * sigma;
     const Eigen::Vector2d K = Py_.col(0) / s;
-    yaw_ += K * wrap(yaw - yaw_(0));
-    yaw_(0) = wrap(yaw_(0));
+    yaw_ += K * math::wrap_angle(yaw - yaw_(0));
+    yaw_(0) = math::wrap_angle(yaw_(0));
     Py_ -= K * Py_.row(0);
     have_yaw_ = true;
 }
@@ -117,7 +118,7 @@ FusedFoot FootFusion::at(double t) const
     if (!initialised_) return f;
     const double dt = std::max(0.0, t - t_);
     f.x_m = x_(0) + dt * x_(3), f.y_m = x_(1) + dt * x_(4), f.z_m = x_(2) + dt * x_(5);
-    f.yaw_rad = wrap(yaw_(0) + dt * yaw_(1));
+    f.yaw_rad = math::wrap_angle(yaw_(0) + dt * yaw_(1));
     return f;
 }
 

@@ -5,6 +5,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "niw/util/math.hpp"
+
 namespace niw::gesture {
 
 const char* widget_kind_name(WidgetKind k)
@@ -113,7 +115,7 @@ void Widgets::update(std::span<const Cursor> contacts)
             v = slider_value(w, *by);
         } else if (w.kind == WidgetKind::knob) {
             // counter-clockwise turns it up; 270 degrees is the whole range
-            const double turn = std::remainder(angle - grab_angle_[k], 2.0 * std::numbers::pi);
+            const double turn = math::angle_between(grab_angle_[k], angle);
             grab_angle_[k] = angle;
             v = std::clamp(s.value + turn / (1.5 * std::numbers::pi), 0.0, 1.0);
         }
