@@ -10,6 +10,7 @@
 #include "common.hpp"
 #include "niw/floor/contacts.hpp"
 #include "niw/floor/filters.hpp"
+#include "niw/floor/merge.hpp"
 #include "niw/gesture/navigate.hpp"
 #include "niw/gesture/pivot.hpp"
 #include "verbs.hpp"
@@ -22,7 +23,7 @@ const char kUsage[] = R"(usage: niw params [--tsv] [OBJECT...]
 
 Lists the settings of the Pd objects (default: every one with a table), each with its Pd
 message, its command-line option, unit, default, range, what a change does and one line
-on what it is. OBJECT is floor, contacts, pivot or navigate.
+on what it is. OBJECT is floor, contacts, merge, pivot or navigate.
 
   --tsv               tab-separated, one header line: object, verb, name, pd, cli,
                       unit, kind, default, range, change, arg, description
@@ -71,6 +72,8 @@ std::vector<Object> objects()
     add(o.back().rows, floor::kFilterParams);
     o.push_back({"contacts", "contacts", {}});
     add(o.back().rows, floor::kContactParams);
+    o.push_back({"merge", "", {}});
+    add(o.back().rows, floor::kMergeParams);
     o.push_back({"pivot", "", {}});
     add(o.back().rows, gesture::kPivotParams);
     o.push_back({"navigate", "navigate", {}});
@@ -97,7 +100,7 @@ int params(int argc, char** argv)
     for (const std::string& w : wanted) {
         bool known = false;
         for (const Object& o : all) known = known || w == o.name;
-        if (!known) throw UsageError{"no settings table for '" + w + "' (floor, contacts, pivot or navigate)"};
+        if (!known) throw UsageError{"no settings table for '" + w + "' (floor, contacts, merge, pivot or navigate)"};
     }
     if (tsv) std::puts("object\tverb\tname\tpd\tcli\tunit\tkind\tdefault\trange\tchange\targ\tdescription");
     for (const Object& o : all) {

@@ -26,8 +26,8 @@ def check(name, ok, detail=None):
 
 niw, top, work = os.environ["NIW"], os.environ["TOP"], os.environ["WORK"]
 rows = list(csv.DictReader(open(f"{work}/params.tsv"), delimiter="\t"))
-check(f"the tables have {len(rows)} settings for 4 objects", len(rows) > 30 and
-      {r["object"] for r in rows} == {"floor", "contacts", "pivot", "navigate"})
+check(f"the tables have {len(rows)} settings for 5 objects", len(rows) > 30 and
+      {r["object"] for r in rows} == {"floor", "contacts", "merge", "pivot", "navigate"})
 
 def num(v):  # as the tables write numbers (params::number_text)
     return "%.0f" % v if v == int(v) and abs(v) < 1e10 else "%.10g" % v
@@ -79,7 +79,7 @@ for verb in sorted({r["verb"] for r in rows if r["verb"]}):
         check(f"niw {verb} {r['cli']} {v}: exit 2 and the table's line", p.returncode == 2 and err == [want], err)
 
 # --- the real pd: refusals, state kept, good values taken
-objects = ["floor", "contacts", "pivot", "navigate"]
+objects = ["floor", "contacts", "merge", "pivot", "navigate"]
 pd_rows = {o: [r for r in rows if r["object"] == o and r["pd"]] for o in objects}
 bad = {o: [(r, refused(r)) for r in pd_rows[o] if r["kind"] != "flag"] for o in objects}
 def send(parts): return " ".join(f"\\; {o}-in {m}" for o, m in parts)
@@ -167,9 +167,9 @@ for o in objects:
     named = set(re.findall(r"[a-z]+", st.split("on status:")[1])) if st else set()
     missing = [r["pd"] for r in pd_rows[o] if r["pd"] not in named]
     check(f"help/{o}-help.pd: status lists every setting", st and not missing, missing)
-    for r in (r for r in pd_rows[o] if r["arg"] != "0"):
+    for r in (r for r in rows if r["object"] == o and r["arg"] != "0"):
         row = next((d for s, l, d in ref if s == "ARGUMENTS" and l.startswith(r["arg"] + ")")), "")
-        check(f"help/{o}-help.pd: argument {r['arg']} is {r['pd']} (default {r['default']})",
+        check(f"help/{o}-help.pd: argument {r['arg']} is {r['pd'] or r['name']} (default {r['default']})",
               r["pd"] in row and "default " + r["default"] in row, row)
 done()
 EOF

@@ -11,18 +11,6 @@ constexpr uint32_t kMaxId = 16777215;  // 2^24 - 1: exact as a Pd float
 double dist(const Point& a, const Point& b) { return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m); }
 }  // namespace
 
-const char* validate(const MergeConfig& c)
-{
-    if (c.sources < 1 || c.sources > 64) return "merge: 1 to 64 data servers";
-    if (!(c.merge_m > 0.0 && std::isfinite(c.merge_m))) return "merge: the merge distance must be more than 0";
-    if (!(c.foot_radius_m > 0.0 && std::isfinite(c.foot_radius_m))) return "merge: the foot radius must be more than 0";
-    if (!(c.young_s >= 0.0 && std::isfinite(c.young_s))) return "merge: the young time must be 0 or more";
-    if (!(c.gate_m > 0.0 && std::isfinite(c.gate_m))) return "merge: the gate must be more than 0";
-    if (!(c.stale_s > 0.0 && std::isfinite(c.stale_s))) return "merge: the stale time must be more than 0";
-    if (c.max_contacts < 1 || c.max_contacts > 4096) return "merge: 1 to 4096 contacts per server";
-    return nullptr;
-}
-
 ContactMerger::ContactMerger(const MergeConfig& c) : config_(c)
 {
     if (const char* why = validate(c)) throw std::invalid_argument(why);

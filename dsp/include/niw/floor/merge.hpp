@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "niw/floor/contacts.hpp"
+#include "niw/util/params.hpp"
 
 namespace niw::floor {
 
@@ -30,7 +31,27 @@ struct MergeConfig {
     double stale_s = 0.1;   // a server's contacts older than this (it went quiet) are dropped
     int max_contacts = 64;  // per server
 };
-const char* validate(const MergeConfig& c);
+// The settings as data (niw/util/params.hpp), in the order [niw/merge]'s status lists them.
+inline constexpr params::Table<MergeConfig, 7> kMergeParams{{
+    {.name = "sources", .unit = "servers", .kind = params::Kind::integer, .lo = 1, .hi = 64,
+     .desc = "the number of data servers (fixed when the merger is made)", .integer = &MergeConfig::sources,
+     .arg = 1},
+    {.name = "merge_m", .pd = "distance", .unit = "m", .lo = 0, .lo_open = true,
+     .desc = "contacts of different servers closer than this may be one foot", .real = &MergeConfig::merge_m},
+    {.name = "foot_radius_m", .pd = "spread", .unit = "m", .lo = 0, .lo_open = true,
+     .desc = "if their force-weighted spread (rms) is at most this", .real = &MergeConfig::foot_radius_m},
+    {.name = "young_s", .pd = "young", .unit = "s", .lo = 0,
+     .desc = "a new part joins an existing contact only this soon after it landed", .real = &MergeConfig::young_s},
+    {.name = "gate_m", .pd = "reach", .unit = "m", .lo = 0, .lo_open = true,
+     .desc = "the farthest a merged contact may move between frames and keep its id", .real = &MergeConfig::gate_m},
+    {.name = "stale_s", .pd = "stale", .unit = "s", .lo = 0, .lo_open = true,
+     .desc = "a server quiet this long is left out until it returns", .change = params::Change::rebuild,
+     .real = &MergeConfig::stale_s},
+    {.name = "max_contacts", .unit = "contacts", .kind = params::Kind::integer, .lo = 1, .hi = 4096,
+     .desc = "per server and frame (fixed when the merger is made)", .integer = &MergeConfig::max_contacts},
+}};
+// Why a configuration is refused, or nullptr.
+inline const char* validate(const MergeConfig& c) { return params::validate<kMergeParams>(c); }
 
 class ContactMerger {
 public:
