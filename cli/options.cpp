@@ -57,32 +57,19 @@ CommandLine& CommandLine::input(const char* name, const char* help)
 CommandLine& CommandLine::option(const char* name, const char* meta, const char* help,
                                  std::function<void(const std::string&)> take)
 {
-    Entry e;
-    e.name = name;
-    e.metavar = meta;
-    e.help = help;
-    e.take = std::move(take);
-    entries_.push_back(std::move(e));
+    entries_.push_back({.name = name, .metavar = meta, .help = help, .take = std::move(take)});
     return *this;
 }
 
 CommandLine& CommandLine::flag(const char* name, const char* help, std::function<void()> set)
 {
-    Entry e;
-    e.name = name;
-    e.help = help;
-    e.is_flag = true;
-    e.set = std::move(set);
-    entries_.push_back(std::move(e));
+    entries_.push_back({.name = name, .help = help, .is_flag = true, .set = std::move(set)});
     return *this;
 }
 
 CommandLine& CommandLine::heading(const char* text)
 {
-    Entry e;
-    e.name = text;
-    e.is_heading = true;
-    entries_.push_back(std::move(e));
+    entries_.push_back({.name = text, .is_heading = true});
     return *this;
 }
 

@@ -80,11 +80,11 @@ public:
 
 private:
     struct Entry {
-        std::string name, metavar, help;
+        std::string name{}, metavar{}, help{};
         bool is_flag = false;
         bool is_heading = false;
-        std::function<void(const std::string&)> take;
-        std::function<void()> set;
+        std::function<void(const std::string&)> take{};
+        std::function<void()> set{};
     };
 
     static const char* metavar(std::string_view unit, bool whole);
