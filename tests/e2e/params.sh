@@ -91,15 +91,18 @@ messages = [  # fired in this order by [t b b b b]
     send([(o, f"{r['pd']} {num(admitted(r))}") for o in objects for r in pd_rows[o]]) +
     " \\; params-phase taken " + send([(o, "status") for o in objects]) + " \\; pd quit 0",
 ]
+# creation arguments: refused ones keep the defaults, good ones are taken
+made = [("pivotbad", "pivot 2 0"), ("pivotgood", "pivot 2 0.5"), ("mergebad", "merge 100")]
+messages[0] = messages[0].replace("\\; params-phase bad", send([(n, "status") for n, _ in made]) + " \\; params-phase bad")
 boxes = ["#X obj 10 10 loadbang", "#X obj 10 40 t b b b b"]
-for k, o in enumerate(objects):
-    boxes += [f"#X obj {10 + 200 * k} 300 r {o}-in", f"#X obj {10 + 200 * k} 330 niw/{o}",
+for k, (o, box) in enumerate([(o, o) for o in objects] + made):
+    boxes += [f"#X obj {10 + 200 * k} 300 r {o}-in", f"#X obj {10 + 200 * k} 330 niw/{box}",
               f"#X obj {10 + 200 * k} 360 print {o}"]
 mstart = len(boxes)
 boxes += [f"#X msg 10 {100 + 30 * j} {m}" for j, m in enumerate(messages)]
 boxes += ["#X obj 500 10 r params-phase", "#X obj 500 40 print phase"]
 wires = [(0, 0, 1, 0)] + [(1, 3 - j, mstart + j, 0) for j in range(4)]
-for k, o in enumerate(objects):
+for k, o in enumerate(objects + [n for n, _ in made]):
     b = 2 + 3 * k
     wires += [(b, 0, b + 1, 0), (b + 1, 3 if o == "floor" else 1, b + 2, 0)]  # the status outlet
 wires.append((len(boxes) - 2, 0, len(boxes) - 1, 0))
@@ -117,7 +120,7 @@ for l in con:
     m = re.match(r"phase: (\w+)", l)
     if m: phase = m.group(1); continue
     m = re.match(r"(\w+): (\w+) (\S+)$", l)
-    if m and m.group(1) in objects:
+    if m and m.group(1) in objects + [n for n, _ in made]:
         try: status[(phase, m.group(1), m.group(2))] = float(m.group(3))
         except ValueError: pass
     if l.startswith("error: niw/"): errors.append((phase, l))
@@ -135,9 +138,19 @@ for o in objects:
             got = status.get((ph, o, r["pd"]))
             check(f"[niw/{o}] status {r['pd']} after '{ph}': {num(want)}", got is not None and
                   abs(got - want) <= 1e-6 * max(1, abs(want)), got)
+row = lambda o, pd: next(r for r in rows if r["object"] == o and (r["pd"] or r["name"]) == pd)
+made_errors = [e for ph, e in errors if ph is None]
+for name, o, arg, v in (("pivotbad", "pivot", "radius", "0"), ("mergebad", "merge", "sources", "100")):
+    r = row(o, arg)
+    want = f"error: niw/{o}: argument {r['arg']} ({arg}) {v}: {r['name']} must be {r['range']}; keeping the defaults"
+    check(f"[niw/{o} ...{v}]: the table's line", want in made_errors, made_errors)
+for name, pd, want in (("pivotbad", "dwell", 1), ("pivotbad", "radius", 0.25), ("pivotgood", "dwell", 2),
+                       ("pivotgood", "radius", 0.5), ("mergebad", "sources", 2)):
+    got = status.get(("before", name, pd))
+    check(f"{dict(made)[name]}: status {pd} {want}", got is not None and abs(got - want) < 1e-6, got)
 nbad = sum(len(bad[o]) + 1 for o in objects)
-check(f"exactly {nbad} error lines, all while refusing", len(errors) == nbad and all(e[0] == "bad" for e in errors),
-      [e for e in errors if e[0] != "bad"][:3])
+check(f"exactly {nbad} error lines while refusing, 2 at creation", len(made_errors) == 2 and
+      len(errors) == nbad + 2 and all(e[0] in ("bad", None) for e in errors), [e for e in errors if e[0] != "bad"][:4])
 
 # --- the help patches' [pd reference]
 def reference(path):  # (section, label, description) of each row, subpatches included
