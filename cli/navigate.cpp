@@ -29,18 +29,19 @@ t,pan_x,pan_y,zoom
 pan: the view's velocity in metres of map per second (the content moves the other way);
 zoom: the zoom level, 1 at the start, more than 1 zoomed in.
 
-  classic     four arrow buttons (north, south, east, west around x = 0.46, y = 0.91,
-              one tile out, 0.26 m square) pan at 0.5 m/s while pressed; a zoom slider
-              (x 1.52..1.83, y 0.26..1.57) sets the zoom, 1/4 at its bottom to 4 at its top
+  classic     four arrow buttons (north, south, east, west around x = 0.46, y = 0.91 on
+              the default floor, one tile out, 0.26 m square) pan at --arrow-speed while
+              pressed; a zoom slider (the floor's right sixth, x 1.52..1.83, y 0.26..1.57)
+              sets the zoom, 1/--zoom-range at its bottom to --zoom-range at its top
   bezel       stand still for --dwell seconds, lift one foot: the other is the pivot;
               that foot put down outside the pivot area (--radius around the pivot)
-              pans from the pivot towards it, 4 m/s per metre beyond the area
+              pans from the pivot towards it, --bezel-gain m/s per metre beyond the area
   sliding     a pivot as for bezel; the other foot sliding outside the area drags the
-              map (the content follows the foot); released, it glides on and slows
-              (time constant --inertia)
+              map (the content follows the foot, --drag-gain times as fast); released,
+              it glides on and slows (time constant --inertia)
   magic-tape  walking inside the tape (--tape-inset from the floor's edges) does
               nothing; beyond it the map pans from the floor's centre towards the
-              walker, 3 m/s per metre beyond the tape
+              walker, --tape-gain m/s per metre beyond the tape
   Speeds are capped at --max-speed. Crouch and jump zoom come from the weight gestures
   (patches/weight-gestures.pd), not from contacts.
 )";
