@@ -110,6 +110,21 @@ TEST(Params, EveryNavigationSettingIsCheckedFromItsTable)
     check_table(niw::gesture::kNavParams, [](const auto& c) { return niw::gesture::validate(c); }, "navigate");
 }
 
+// A table with a slip does not compile beside its struct (well_formed in a static_assert).
+struct Two {
+    double a = 5;
+    int b = 2;
+};
+constexpr pa::Table<Two, 2> kGood{{{.name = "a", .real = &Two::a}, {.name = "b", .kind = pa::Kind::integer, .integer = &Two::b}}};
+static_assert(pa::well_formed(kGood));
+constexpr pa::Table<Two, 2> kDefaultOutside{
+    {{.name = "a", .lo = 0, .hi = 1, .real = &Two::a}, {.name = "b", .kind = pa::Kind::integer, .integer = &Two::b}}};
+static_assert(!pa::well_formed(kDefaultOutside));
+constexpr pa::Table<Two, 2> kSameName{{{.name = "a", .real = &Two::a}, {.name = "a", .kind = pa::Kind::integer, .integer = &Two::b}}};
+static_assert(!pa::well_formed(kSameName));
+constexpr pa::Table<Two, 1> kWrongKind{{{.name = "b", .integer = &Two::b}}};  // an int member as a real
+static_assert(!pa::well_formed(kWrongKind));
+
 TEST(Params, DefaultsAreTheStructsOwn)
 {
     const niw::floor::FilterConfig f;

@@ -79,6 +79,7 @@ inline constexpr params::Table<ContactConfig, 8> kContactParams{{
      .desc = "frames after its landing a contact may take new tiles anywhere; later only ahead of its roll",
      .integer = &ContactConfig::grow_frames},
 }};
+static_assert(params::well_formed(kContactParams));
 
 // Why a configuration is refused (the first setting kContactParams refuses), or nullptr.
 inline const char* validate(const ContactConfig& config) { return params::validate<kContactParams>(config); }

@@ -60,6 +60,7 @@ inline constexpr params::Table<FilterConfig, 8> kFilterParams{{
      .desc = "the time constant with which an unloaded sensor's offset follows its reading (0: at once)",
      .real = &FilterConfig::rezero_tau_s},
 }};
+static_assert(params::well_formed(kFilterParams));
 
 // Why a configuration is refused (the first setting kFilterParams refuses, with its
 // range), or nullptr when it is fine.

@@ -50,6 +50,7 @@ inline constexpr params::Table<MergeConfig, 7> kMergeParams{{
     {.name = "max_contacts", .unit = "contacts", .kind = params::Kind::integer, .lo = 1, .hi = 4096,
      .desc = "per server and frame (fixed when the merger is made)", .integer = &MergeConfig::max_contacts},
 }};
+static_assert(params::well_formed(kMergeParams));
 // Why a configuration is refused, or nullptr.
 inline const char* validate(const MergeConfig& c) { return params::validate<kMergeParams>(c); }
 

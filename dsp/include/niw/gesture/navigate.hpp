@@ -88,6 +88,7 @@ inline constexpr params::Table<NavConfig, 12> kNavParams{{
      .desc = "magic tape: pan speed (m/s) per metre of the walker beyond the tape", .change = params::Change::rebuild,
      .real = &NavConfig::tape_gain},
 }};
+static_assert(params::well_formed(kNavParams));
 // The first of NavConfig's settings or its pivot's refused, or nullptr.
 inline const char* validate(const NavConfig& c)
 {

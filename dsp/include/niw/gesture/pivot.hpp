@@ -45,6 +45,7 @@ inline constexpr params::Table<PivotConfig, 5> kPivotParams{{
     {.name = "min_force_n", .pd = "force", .cli = "--min-force", .unit = "N", .lo = 0,
      .desc = "contacts lighter than this are ignored (a toe brushing the floor)", .real = &PivotConfig::min_force_n},
 }};
+static_assert(params::well_formed(kPivotParams));
 // Why a configuration is refused, or nullptr.
 inline const char* validate(const PivotConfig& c) { return params::validate<kPivotParams>(c); }
 

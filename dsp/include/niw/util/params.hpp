@@ -104,6 +104,31 @@ template <class C> struct Param {
 // A configuration's settings, in the order Pd's status and the --help list them.
 template <class C, std::size_t N> using Table = std::array<Param<C>, N>;
 
+// A table's rows are consistent: each names one member, of its kind; names, Pd names and
+// options are unique; the default lies in its own range. For a static_assert beside each
+// table, so a slip is a compile error rather than a wrong message.
+template <class C, std::size_t N> constexpr bool well_formed(const Table<C, N>& t)
+{
+    for (std::size_t i = 0; i < N; ++i) {
+        const Param<C>& p = t[i];
+        if (!p.name || !p.desc || !p.unit) return false;
+        if (int(p.real != nullptr) + int(p.integer != nullptr) + int(p.flag != nullptr) != 1) return false;
+        if ((p.real != nullptr) != (p.kind == Kind::real) || (p.flag != nullptr) != (p.kind == Kind::flag))
+            return false;
+        if ((p.below != nullptr) != (p.below_text != nullptr)) return false;
+        const double d = p.default_value();
+        if (p.kind != Kind::flag && (p.lo_open ? !(d > p.lo) : !(d >= p.lo))) return false;
+        if (p.kind != Kind::flag && (p.hi_open ? !(d < p.hi) : !(d <= p.hi))) return false;
+        for (std::size_t j = 0; j < i; ++j) {
+            const Param<C>& q = t[j];
+            if (std::string_view(p.name) == q.name) return false;
+            if (p.pd && q.pd && std::string_view(p.pd) == q.pd) return false;
+            if (p.cli && q.cli && std::string_view(p.cli) == q.cli) return false;
+        }
+    }
+    return true;
+}
+
 // Writes a number as the tables' texts show it: the shortest of up to 10 digits, never
 // an exponent for whole numbers up to 1e10 ("1000000", "0.3048", "1e-06").
 inline void number_text(double v, char* out, std::size_t size)
