@@ -115,7 +115,6 @@ template <class C, std::size_t N> constexpr bool well_formed(const Table<C, N>& 
         if (int(p.real != nullptr) + int(p.integer != nullptr) + int(p.flag != nullptr) != 1) return false;
         if ((p.real != nullptr) != (p.kind == Kind::real) || (p.flag != nullptr) != (p.kind == Kind::flag))
             return false;
-        if ((p.below != nullptr) != (p.below_text != nullptr)) return false;
         const double d = p.default_value();
         if (p.kind != Kind::flag && (p.lo_open ? !(d > p.lo) : !(d >= p.lo))) return false;
         if (p.kind != Kind::flag && (p.hi_open ? !(d < p.hi) : !(d <= p.hi))) return false;
