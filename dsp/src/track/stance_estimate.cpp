@@ -97,10 +97,23 @@ StanceTracker::FootState StanceTracker::foot_at(const Hypothesis& h, int foot, d
         if (h.foot[static_cast<std::size_t>(k)] == foot) continue;
         if (other < 0 || r.force[static_cast<std::size_t>(i)] > r.force[static_cast<std::size_t>(other)]) other = i;
     }
-    if (other < 0) return out;
+    // With the other foot's load gone too (the walker stepping off the floor's edge, a
+    // hop), the step goes on about where that foot last stood, if it stood there while
+    // this one lifted: holding the foot where it lifted would put it a stride behind.
+    int other_slot = other >= 0 ? r.slot[static_cast<std::size_t>(other)] : -1;
+    floor::Point other_cop{};
+    if (other_slot >= 0) {
+        other_cop = r.cop[static_cast<std::size_t>(other)];
+    } else {
+        other_slot = last_stance_of(h, 1 - foot, t, -1);
+        if (other_slot < 0 || !(stances_[static_cast<std::size_t>(other_slot)].t_end > p.t_end) ||
+            !(stances_[static_cast<std::size_t>(other_slot)].t_start < p.t_end))
+            return out;
+        other_cop = stances_[static_cast<std::size_t>(other_slot)].cop;
+    }
     floor::Point q;
-    const Stance& qs = stances_[static_cast<std::size_t>(r.slot[static_cast<std::size_t>(other)])];
-    const double thq = midpoint_heading(qs, h, smooth, r.cop[static_cast<std::size_t>(other)], t - qs.t_start, q);
+    const Stance& qs = stances_[static_cast<std::size_t>(other_slot)];
+    const double thq = midpoint_heading(qs, h, smooth, other_cop, other >= 0 ? t - qs.t_start : qs.t_end - qs.t_start, q);
     const double ux = std::cos(thq), uy = std::sin(thq);
     const double along = (q.x_m - p0.x_m) * ux + (q.y_m - p0.y_m) * uy;
     const double reach = 2 * along * (strides_seen_ >= 2 ? stride_ratio_ : config_.swing_reach);
