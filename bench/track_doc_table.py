@@ -8,7 +8,9 @@ frames of the worst variation seed): causal RMS with contact / over all scored f
 (worst seed; in brackets the mean over the seeds), the smoothed estimate's (worst seed),
 frames with swapped labels from the second footfall (summed over the seeds), the contact
 state (worst seed), frames with an estimate off the floor while it carries load (summed),
-the seed's filter where given, and how many seeds meet every causal target.
+the seed's filter where given, how many seeds meet every causal target, and the bound the
+floor rule sets (the truth clamped to the floor, worst seed: no estimate that stays on the
+loaded floor can do better).
 """
 import os
 import sys
@@ -35,8 +37,8 @@ def main():
     rows.sort(key=lambda x: -x[0])
     print("| scenario | walker | Hz | causal RMS contact / all (m), worst seed [mean] | smoothed contact / all (m), worst seed "
           "| swapped frames from 2nd footfall | contact state, worst (%) | estimate off the loaded floor | seed filter contact / all (m) "
-          "| seeds meeting the causal targets |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          "| seeds meeting the causal targets | bound: truth clamped to the floor, contact / all (m) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for _, (s, w, rate), rs, worst, smw, sd in rows:
         mc = sum(r["rms_contact"] for r in rs) / len(rs)
         ma = sum(r["rms_all"] for r in rs) / len(rs)
@@ -44,9 +46,11 @@ def main():
         cont = min(r["contact_pct"] for r in rs)
         off = sum(r["off_floor"] for r in rs)
         smt = f'{smw["rms_contact"]:.3f} / {smw["rms_all"]:.3f}' if smw else "n/a"
+        bc = max(r.get("bound_contact", float("nan")) for r in rs)
+        ba = max(r.get("bound_all", float("nan")) for r in rs)
         sdt = " ".join(f'{r["rms_contact"]:.2f} / {r["rms_all"]:.2f}' for r in sd) if sd else "n/a"
         print(f"| {s} | {w} | {rate} | {worst['rms_contact']:.3f} / {worst['rms_all']:.3f} [{mc:.3f} / {ma:.3f}] | {smt} | "
-              f"{swaps} | {cont:.1f} | {off} | {sdt} | {sum(map(ok, rs))} of {len(rs)} |")
+              f"{swaps} | {cont:.1f} | {off} | {sdt} | {sum(map(ok, rs))} of {len(rs)} | {bc:.3f} / {ba:.3f} |")
     allr = [r for rs in causal.values() for r in rs]
     sml = [r for rs in smooth.values() for r in rs]
     print()

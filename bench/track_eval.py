@@ -24,6 +24,10 @@ per frame, the same frames in the same order. Figures (docs/tracking-scenarios.m
   off_floor       scored frames with an estimated foot midpoint outside the floor
                   ([0, 1.8288] m both ways); truth_off_floor is the same count for the
                   true feet (a foot can touch the floor with its midpoint beyond the edge)
+  bound_contact,  the RMS figures of the truth itself clamped to the floor: the least
+  bound_all       any estimate that keeps off_floor at 0 can reach (a foot in the air
+                  beyond the edge, or touching it with its midpoint beyond, is at least
+                  its distance from the edge away)
 """
 import argparse
 import json
@@ -94,6 +98,11 @@ def score(truth_path, est_path):
     def outside(p):
         return (p < 0.0) | (p > FLOOR_M)
 
+    bound = np.linalg.norm(np.clip(tp, 0.0, FLOOR_M) - tp, axis=2)
+
+    def rms_bound(mask):
+        return float(np.sqrt(np.mean(bound[mask] ** 2))) if mask.any() else float("nan")
+
     off = outside(ep).any(2).any(1) & scored
     truth_off = outside(tp).any(2).any(1) & scored
     return {
@@ -108,6 +117,8 @@ def score(truth_path, est_path):
         "contact_pct": float(100.0 * np.mean((est_contact == tc)[scored])) if scored.any() else float("nan"),
         "off_floor": int(off.sum()),
         "truth_off_floor": int(truth_off.sum()),
+        "bound_contact": rms_bound(in_contact),
+        "bound_all": rms_bound(np.repeat(scored[:, None], 2, 1)),
     }
 
 
@@ -136,6 +147,7 @@ def main():
     print(f"labels swapped       {r['swapped_frames']} frames, {r['swap_events']} times")
     print(f"contact state right  {r['contact_pct']:.1f}%")
     print(f"estimate off floor   {r['off_floor']} frames (truth off floor: {r['truth_off_floor']})")
+    print(f"bound (truth clamped to the floor): {r['bound_contact']:.4f} m in contact, {r['bound_all']:.4f} m all frames")
     return 0
 
 
