@@ -99,6 +99,12 @@ from --particles to --contact-stay below are the SIR filters' (they need one of 
                       --gait one), rolling-sole (point feet), tile-likelihood (S^50 in its
                       place), landing-proposal, label-groups, limits, mean (the MAP
                       particle), restart, resampling (multinomial every frame)
+  --sir-part PART=NAME
+                      a SIR filter with one of its parts swapped (niw/track/
+                      sir_parts.hpp), an ablation: motion=seed|gait, observation=
+                      similarity|tiles, resampler=multinomial|systematic|grouped,
+                      estimator=map|mean|groups (repeatable); the parts a part needs are
+                      refused in one line when missing (e.g. groups needs the gait motion)
   --gait              gait-aware swing: a foot in the air moves towards its landing, one
                       step (0.65 m) ahead of the foot on the floor along the heading
   --swing-time S      time constant of that approach (default 0.12 s)
@@ -146,6 +152,7 @@ struct Options {
     std::string ablated;
     track::SirConfig sir;
     std::vector<std::string> without;  // --without: improvements to switch off
+    std::vector<std::string> sir_parts;  // --sir-part: PART=NAME swaps
     track::InitialPose init;
     std::string in, out, truth;
     std::string plot;  // --plot: Figure 3.7 into this PNG
@@ -153,6 +160,15 @@ struct Options {
     bool compare = false;
     bool filter = false;  // --filter: the data server's filters first
 };
+
+// The parts of a SIR filter with config c: those its switches name, then --sir-part's swaps.
+track::SirParts sir_parts_of(const Options& o, const track::SirConfig& c)
+{
+    track::SirParts parts = track::parts_of(c);
+    const char* why = nullptr;
+    for (const std::string& a : o.sir_parts) track::parse_part(a, parts, why);  // (checked as read)
+    return parts;
+}
 
 // The improved filter (SirConfig::improved()) or the seed's (SirConfig{}), keeping the run's
 // seed and first step, and the particle count when --particles gave one.
@@ -301,6 +317,12 @@ Options parse(int argc, char** argv)
                 o.without.push_back(v.substr(from, comma - from));
                 from = comma + 1;
             }
+        } else if (take_option(argc, argv, i, "--sir-part", v)) {
+            track::SirParts probe;
+            const char* why = nullptr;
+            if (!track::parse_part(v, probe, why)) throw UsageError{"--sir-part: '" + v + "': " + why};
+            o.sir_parts.push_back(v);
+            if (o.sir_option.empty()) o.sir_option = "--sir-part";
         } else if (a == "--gait") {
             o.sir.gait_swing = true;
         } else if (a == "--log-weights") {
@@ -335,6 +357,8 @@ Options parse(int argc, char** argv)
     if (o.compare && o.truth.empty()) throw UsageError{"--compare: needs --truth"};
     if (!o.plot.empty() && o.truth.empty()) throw UsageError{"--plot: needs --truth"};
     if (const char* why = track::validate(o.sir)) throw UsageError{why};
+    if (!o.sir_parts.empty() && sir)
+        if (const char* why = track::validate(o.sir, sir_parts_of(o, o.sir))) throw UsageError{std::string("--sir-part: ") + why};
     return o;
 }
 
@@ -368,7 +392,9 @@ Run run_tracker(const floor::Geometry& g, const Options& o, const track::Tracker
         track::SirConfig c = o.sir;
         set_improvements(c, kind == track::TrackerKind::improved, o.particles_given);
         if (kind == o.kind) c = o.sir;  // the selected filter keeps every option given
-        tracker = std::make_unique<track::SirTracker>(g, c, o.init);
+        // (--sir-part swaps the selected filter's parts; with --compare the other keeps its own)
+        const track::SirParts parts = kind == o.kind ? sir_parts_of(o, c) : track::parts_of(c);
+        tracker = std::make_unique<track::SirTracker>(g, c, parts, o.init);
     }
     const std::size_t m = static_cast<std::size_t>(g.sensors());
     track::Estimate current;
@@ -500,9 +526,13 @@ int track(int argc, char** argv)
                      o.smoothed ? " (smoothed)" : "", o.stance.lag_s, o.ablated.empty() ? "" : ", ablated: ",
                      o.ablated.c_str());
     else
-        std::fprintf(stderr, "niw track: frames %zu, skipped %ld, particles %d, seed %llu%s%s\n", est.size(), skipped,
+    {
+        char parts[128];
+        track::describe(sir_parts_of(o, o.sir), parts, sizeof parts);
+        std::fprintf(stderr, "niw track: frames %zu, skipped %ld, particles %d, seed %llu%s%s, parts: %s\n", est.size(), skipped,
                      o.sir.particles, static_cast<unsigned long long>(o.sir.seed), improved ? ", improved" : "",
-                     without.c_str());
+                     without.c_str(), parts);
+    }
     if (!o.truth.empty()) {
         const char* const selected = stance ? (o.smoothed ? "stance smoothed" : "stance") : improved ? "improved" : "faithful";
         if (!o.compare) {

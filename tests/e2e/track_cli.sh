@@ -121,6 +121,11 @@ check "--ablate: named on stderr, other feet" sh -c "grep -q 'ablated: labelling
 check "--without: said on stderr" grep -q "improved without landing-proposal, label-groups" "$work/wo.txt"
 check "--without: other feet than the whole improved filter" sh -c "! cmp -s '$work/imp.csv' '$work/imp_wo.csv'"
 
+# --sir-part: one part of a SIR filter swapped (an ablation): other feet, its name said
+"$niw" track "$work/frames.csv" --improved --particles 500 --sir-part resampler=systematic -o "$work/imp_sys.csv" 2>"$work/part.txt"
+check "--sir-part: other feet than the whole improved filter" sh -c "! cmp -s '$work/imp.csv' '$work/imp_sys.csv'"
+check "--sir-part: its parts said on stderr" grep -q "parts: motion=gait observation=tiles resampler=systematic estimator=groups" "$work/part.txt"
+
 # --- bad input: one line, exit 2 ------------------------------------------------------
 bad() {  # bad NAME FILE [ARGS...]
   local name=$1 file=$2; shift 2
@@ -147,6 +152,9 @@ bad "--lag out of range" "$work/frames.csv" --lag 3
 bad "unknown tracker" "$work/frames.csv" --tracker bogus
 bad "--ablate an unknown part" "$work/frames.csv" --ablate bogus
 bad "--ablate with an SIR filter" "$work/frames.csv" --seed-filter --ablate side
+bad "--sir-part an unknown part" "$work/frames.csv" --improved --sir-part weights=log
+bad "--sir-part a part needing another" "$work/frames.csv" --seed-filter --sir-part estimator=groups
+bad "--sir-part with the stance tracker" "$work/frames.csv" --sir-part resampler=systematic
 { head -1 "$work/frames.csv"; sed -n 30p "$work/frames.csv"; sed -n 20p "$work/frames.csv"; sed -n 31p "$work/frames.csv"; } >"$work/back.csv"
 "$niw" track "$work/back.csv" --seed-filter -o "$work/back_out.csv" 2>"$work/err.txt"
 check "time going backwards: exit 0, frame skipped" sh -c "test \$? -eq 0 && grep -q 'skipped 1' '$work/err.txt'"

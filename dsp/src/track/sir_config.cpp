@@ -1,6 +1,7 @@
 // The SIR filter's settings (niw/track/sir.hpp): what validate() refuses, the improved
 // configuration of SirConfig::improved(), and the frame statuses' descriptions.
 #include <cmath>
+#include <cstdio>
 
 #include "niw/track/sir.hpp"
 
@@ -69,6 +70,19 @@ const char* validate(const SirConfig& c)
     if (!(c.group_drop > 0.0 && c.group_drop < 0.5)) return "group drop: not in (0, 0.5)";
     if (!nonnegative_finite(c.error_time_s)) return "error time: not finite >= 0";
     if (!nonnegative_finite(c.entry_heading_sigma_rad)) return "entry heading sigma: not finite >= 0";
+    if (!(c.min_duration_share > 0.0 && c.min_duration_share <= 1.0)) return "min duration share: not in (0, 1]";
+    if (!nonnegative_finite(c.gain_sigmas)) return "gain sigmas: not finite >= 0";
+    if (!(c.start_stance_share >= 0.0 && c.start_stance_share <= 1.0) || !(c.start_stand_share >= 0.0 && c.start_stand_share <= 1.0))
+        return "start shares: not in [0, 1]";
+    if (!nonnegative_finite(c.start_edge_m) || !nonnegative_finite(c.start_spread_m) || !nonnegative_finite(c.start_lift_s))
+        return "start edge, spread or lift: not finite >= 0";
+    if (!(c.max_step_dt >= 1.0 && std::isfinite(c.max_step_dt))) return "max step dt: not finite >= 1";
+    if (!(c.anneal_from > 0.0 && c.anneal_from <= 1.0)) return "anneal from: not in (0, 1]";
+    if (!(c.group_show_ratio >= 1.0 && std::isfinite(c.group_show_ratio))) return "group show ratio: not finite >= 1";
+    if (!positive_finite(c.body_follow_s)) return "body follow time: not a positive time";
+    if (!nonnegative_finite(c.standing_load_sigma)) return "standing load sigma: not finite >= 0";
+    if (!nonnegative_finite(c.short_step_m)) return "short step: not finite >= 0";
+    if (!positive_finite(c.apart_sigma_m)) return "apart sigma: not a positive length";
     return nullptr;
 }
 
@@ -101,6 +115,86 @@ SirConfig SirConfig::improved()
     c.start_tile_n = 30.0;
     c.error_time_s = 0.05;
     return c;
+}
+
+SirParts parts_of(const SirConfig& c)
+{
+    SirParts p;
+    p.motion = c.gait_model ? SirParts::Motion::gait : SirParts::Motion::seed;
+    p.observation = c.tile_likelihood ? SirParts::Observation::tiles : SirParts::Observation::similarity;
+    p.resampler = !c.systematic_resampling                ? SirParts::Resampler::multinomial
+                  : c.gait_model && c.label_groups        ? SirParts::Resampler::grouped
+                                                          : SirParts::Resampler::systematic;
+    p.estimator = !c.mean_estimate ? SirParts::Estimator::map : c.gait_model ? SirParts::Estimator::groups : SirParts::Estimator::mean;
+    return p;
+}
+
+const char* validate(const SirConfig& c, const SirParts& p)
+{
+    if (const char* why = validate(c)) return why;
+    const bool gait = p.motion == SirParts::Motion::gait;
+    if (gait && !c.log_weights) return "gait motion: needs log weights";
+    if (c.rolling_sole && !gait) return "rolling sole: needs the gait motion (its stance phase and headings)";
+    if (c.landing_proposal > 0.0 && !gait) return "landing proposal: needs the gait motion";
+    if (p.resampler == SirParts::Resampler::grouped && !gait) return "grouped resampler: needs the gait motion (its label groups)";
+    if (p.estimator == SirParts::Estimator::groups && !gait) return "groups estimator: needs the gait motion (its label groups)";
+    return nullptr;
+}
+
+namespace {
+
+struct PartName {
+    const char* part;
+    const char* name;
+    void (*set)(SirParts&);
+};
+constexpr PartName kPartNames[] = {
+    {"motion", "seed", [](SirParts& p) { p.motion = SirParts::Motion::seed; }},
+    {"motion", "gait", [](SirParts& p) { p.motion = SirParts::Motion::gait; }},
+    {"observation", "similarity", [](SirParts& p) { p.observation = SirParts::Observation::similarity; }},
+    {"observation", "tiles", [](SirParts& p) { p.observation = SirParts::Observation::tiles; }},
+    {"resampler", "multinomial", [](SirParts& p) { p.resampler = SirParts::Resampler::multinomial; }},
+    {"resampler", "systematic", [](SirParts& p) { p.resampler = SirParts::Resampler::systematic; }},
+    {"resampler", "grouped", [](SirParts& p) { p.resampler = SirParts::Resampler::grouped; }},
+    {"estimator", "map", [](SirParts& p) { p.estimator = SirParts::Estimator::map; }},
+    {"estimator", "mean", [](SirParts& p) { p.estimator = SirParts::Estimator::mean; }},
+    {"estimator", "groups", [](SirParts& p) { p.estimator = SirParts::Estimator::groups; }},
+};
+
+}  // namespace
+
+bool parse_part(std::string_view a, SirParts& parts, const char*& why)
+{
+    const std::size_t eq = a.find('=');
+    if (eq == std::string_view::npos) {
+        why = "not PART=NAME (motion, observation, resampler, estimator)";
+        return false;
+    }
+    const std::string_view part = a.substr(0, eq), name = a.substr(eq + 1);
+    bool known_part = false;
+    for (const PartName& n : kPartNames) {
+        if (part != n.part) continue;
+        known_part = true;
+        if (name != n.name) continue;
+        n.set(parts);
+        return true;
+    }
+    why = known_part ? "no such part of that kind (motion: seed gait; observation: similarity tiles; resampler: "
+                       "multinomial systematic grouped; estimator: map mean groups)"
+                     : "not a part (motion, observation, resampler, estimator)";
+    return false;
+}
+
+const char* describe(const SirParts& p, char* buf, std::size_t size)
+{
+    static constexpr const char* kMotion[] = {"seed", "gait"};
+    static constexpr const char* kObservation[] = {"similarity", "tiles"};
+    static constexpr const char* kResampler[] = {"multinomial", "systematic", "grouped"};
+    static constexpr const char* kEstimator[] = {"map", "mean", "groups"};
+    std::snprintf(buf, size, "motion=%s observation=%s resampler=%s estimator=%s", kMotion[static_cast<int>(p.motion)],
+                  kObservation[static_cast<int>(p.observation)], kResampler[static_cast<int>(p.resampler)],
+                  kEstimator[static_cast<int>(p.estimator)]);
+    return buf;
 }
 
 const char* describe(FrameStatus s)

@@ -29,6 +29,7 @@
 #include <Eigen/Dense>
 
 #include "niw/floor/geometry.hpp"
+#include "niw/track/sir_parts.hpp"
 #include "niw/track/tracker.hpp"
 
 namespace niw::track {
@@ -263,6 +264,22 @@ struct SirConfig {
     bool label_groups = false;
     double group_drop = 1e-4;
 
+    // The gait model's other constants, named (the values it was measured with):
+    double min_duration_share = 0.3;   // a stance or swing drawn lasts at least this share of its mean
+    double gain_sigmas = 4.0;          // a tile gains load (or, at the start, carries it) above this many tile_sigma_n
+    double start_stance_share = 0.6;   // at a (re)start the loaded foot landed up to this share of a stance ago,
+    double start_stand_share = 0.3;    // or this often both feet stand on the load,
+    double start_edge_m = 0.4;         // unless the load is this near an edge (where walkers come in);
+    double start_spread_m = 0.05;      // the load's centre is that of the part on the floor: a foot this far off,
+    double start_lift_s = 0.25;        // and the foot behind lifts within this of the other's landing
+    double max_step_dt = 1.5;          // a gap between frames is walked in steps of at most this x default_dt_s
+    double anneal_from = 0.1;          // the tempered power rises from this share over anneal_s
+    double group_show_ratio = 4.0;     // the group shown keeps the estimate until the other weighs this many times as much
+    double body_follow_s = 3.0;        // the body weight is followed over this long
+    double standing_load_sigma = 0.3;  // a standing foot's load prior is at least this many body weights wide
+    double short_step_m = 0.3;         // a shorter step turns: the walker's heading from the foot's, not the step's
+    double apart_sigma_m = 0.01;       // the fall-off of min_apart_m
+
     // Table 3.2 with the improvements on: 1-8 as before (1 and 8 superseded by 9) and 9-13,
     // 5000 particles, tile_power 0.5, step_length_m 0.6, min_apart_m 0.12, anneal_s 0.5,
     // label groups (group_drop 1e-8), entry_heading_sigma_rad 0.2, load_prior_sigma 0.3,
@@ -282,8 +299,13 @@ struct InitialPose {
 
 class SirTracker final : public FeetTracker {
 public:
-    // Throws std::invalid_argument for a bad config or geometry.
+    // Throws std::invalid_argument for a bad config or geometry. The parts are the ones the
+    // config's switches name (parts_of), or given (an ablation: one part swapped).
     explicit SirTracker(const floor::Geometry& g, const SirConfig& c = {}, const InitialPose& init = {});
+    SirTracker(const floor::Geometry& g, const SirConfig& c, const SirParts& parts, const InitialPose& init = {});
+    ~SirTracker() override;
+    SirTracker(const SirTracker&) = delete;  // (its parts hold references to its config)
+    SirTracker& operator=(const SirTracker&) = delete;
 
     // One SIR step on a force frame at time t_s (g.sensors() values, docs/formats.md order).
     // A frame of the wrong width, with a non-finite value or a time not after the last
@@ -295,165 +317,30 @@ public:
 
     // The particle cloud (for display): 18 x N continuous states, columns
     // [x y th | dx dy dth | dx' dy' dth'] left then right; and the contact pairs.
-    const Eigen::Matrix<double, 18, Eigen::Dynamic>& particles() const { return x_; }
-    std::span<const std::uint8_t> contacts() const { return beta_; }
+    const Eigen::Matrix<double, 18, Eigen::Dynamic>& particles() const { return cloud_.x; }
+    std::span<const std::uint8_t> contacts() const { return cloud_.beta; }
     const SirConfig& config() const { return config_; }
+    const SirParts& parts() const { return parts_; }
 
 private:
-    void initialise(std::span<const float> frame);
-    double similarity(int particle, double body_n) const;
-    double prior(int particle) const;
-    void resample();
-    void resample_systematic();
-    double log_prior(int particle) const;
-    double log_prior_gait(int particle) const;
-    void propagate(double dt);
-    // The gait model, the rolling sole and the tile likelihood (sir_gait.cpp).
-    bool uses_aux() const { return config_.gait_model || config_.rolling_sole || config_.tile_likelihood; }
-    void initialise_gait(std::span<const float> frame);
-    void propagate_gait(double dt);
-    void draw_landing(int particle, int foot);
-    double walker_heading_at_lift(int particle, int foot) const;
-    void refresh_swings();
-    void flip_labels(int particle);
-    void set_heading(int particle, int foot, double theta);
-    void resample_grouped();
-    double swing_duration_after(double tau);
-    double landing_density(int particle, int foot, double x, double y) const;
-    void prepare_tiles(std::span<const float> frame);
-    int sole_points(int particle, int foot, double* px, double* py, double* pw) const;
-    double tile_log_likelihood(int particle);
-    void estimate_gait(int best);  // (from expw_; best: the heaviest particle)
-    bool on_floor(int particle, int foot) const;
-    void prepare_constants();
-
-    // The gait model draws from its own generator (xoshiro256**, normals by a ziggurat of
-    // 256 layers: one 64-bit draw for 99% of them): many times quicker than
-    // std::normal_distribution on mt19937_64, which the seed's filter keeps (its draws stay
-    // as they were).
-    struct FastRng {
-        std::uint64_t s[4] = {};
-        const double* zx = nullptr;  // the ziggurat's layers: x_i and f(x_i), 257 each
-        const double* zf = nullptr;
-        void seed(std::uint64_t v);
-        std::uint64_t next()
-        {
-            const auto rotl = [](std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); };
-            const std::uint64_t out = rotl(s[1] * 5, 7) * 9, t = s[1] << 17;
-            s[2] ^= s[0];
-            s[3] ^= s[1];
-            s[1] ^= s[2];
-            s[0] ^= s[3];
-            s[2] ^= t;
-            s[3] = rotl(s[3], 45);
-            return out;
-        }
-        double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-        double normal()
-        {
-            const std::uint64_t bits = next();
-            const int i = static_cast<int>(bits & 0xff);  // the layer (the low bits: xoshiro256** scrambles them)
-            const double x = (static_cast<double>(bits >> 11) * 0x1.0p-52 - 1.0) * zx[i];  // in (-x_i, x_i)
-            if ((x < 0.0 ? -x : x) < zx[i + 1]) return x;  // within the layer's rectangle under the curve
-            return normal_edge(i, x);
-        }
-        double normal_edge(int i, double x);  // the wedge or (i = 0) the tail
-    };
-    // The seed's filter's generator: mt19937_64, with uniform and normal deviates drawn
-    // from it as libstdc++'s std::uniform_real_distribution and std::normal_distribution
-    // (Marsaglia's polar method, in pairs) draw them, the same values, written out: its
-    // std::generate_canonical takes a long-double logarithm per call, half the seed's
-    // filter's time.
-    struct SeedRng {
-        std::mt19937_64 engine;
-        double saved = 0.0;
-        bool have_saved = false;
-        void seed(std::uint64_t v)
-        {
-            engine.seed(v);
-            have_saved = false;
-        }
-        double uniform()  // [0, 1)
-        {
-            const double u = static_cast<double>(engine()) * 0x1.0p-64;
-            return u < 1.0 ? u : 0x1.fffffffffffffp-1;
-        }
-        double normal()
-        {
-            if (have_saved) {
-                have_saved = false;
-                return saved * 1.0 + 0.0;
-            }
-            double x, y, r2;
-            do {
-                x = 2.0 * uniform() - 1.0;
-                y = 2.0 * uniform() - 1.0;
-                r2 = x * x + y * y;
-            } while (r2 > 1.0 || r2 == 0.0);
-            const double mult = std::sqrt(-2.0 * std::log(r2) / r2);
-            saved = x * mult;
-            have_saved = true;
-            return y * mult * 1.0 + 0.0;
-        }
-    };
-    double gauss() { return fast_.normal(); }
-    double unif() { return fast_.uniform(); }
+    void weigh(int& best, double& best_w, double& best_s);
+    void start(std::span<const float> frame);
 
     floor::Geometry g_;
     SirConfig config_;
+    SirParts parts_;
     InitialPose init_;
-    SeedRng rng_;
-    FastRng fast_;
-
-    Eigen::Matrix<double, 18, Eigen::Dynamic> x_, scratch_;
-    std::vector<std::uint8_t> beta_, beta_scratch_;  // bit 0 left, bit 1 right in contact
-    Eigen::VectorXd w_, cumulative_;  // w_: weights, or their logarithms with log_weights
-    Eigen::VectorXd expw_;  // with log_weights: exp(w_ - the largest), once per frame
-    Eigen::VectorXd z_;          // the frame, negatives as 0
-    Eigen::VectorXd zero_term_;  // per sensor: S's term when H predicts 0 there
-    double zero_sum_ = 0.0;
-    std::vector<floor::Point> sensor_pos_;
+    SirRandom rng_;
+    SirCloud cloud_;
+    SirFrame frame_;
+    struct Parts;  // the parts and what they share (sir.cpp)
+    std::unique_ptr<Parts> p_;
     Estimate estimate_;
     double last_t_ = 0.0;
     bool started_ = false;
     bool restarted_ = false;  // started once, then restarted after an empty floor
     double empty_s_ = 0.0;    // how long the floor has carried less than start_force_n
-    bool empty_floor_ = false; // this frame carries less than start_force_n (exit_step)
-    // Per particle (columns), with uses_aux(): per foot (rows o = foot * kAuxFoot) the time
-    // in its phase, the swing's start pose (o + 1..3) and landing (o + 4..6), the swing's
-    // duration, the stance's duration, how long the filter has seen the stance, and the
-    // cosine and sine of the foot's heading (x_ row o + 2, kept with it by set_heading while
-    // the foot is in contact); per particle the walker's heading at the last step and its
-    // cosine and sine (set_walker_heading); and apart, its label group (0 or 1, group_).
-    static constexpr int kAuxFoot = 12, kAuxHeading = 2 * kAuxFoot, kAuxRows = kAuxHeading + 3;
-    void set_walker_heading(int particle, double psi);
-    Eigen::MatrixXd aux_, aux_scratch_;
-    std::vector<std::uint8_t> group_, group_scratch_;
-    // Per tile, with tile_likelihood: net force, moments about its centre, and the inverse
-    // variances of force and moments; the last frame's forces; the tiles that gained load.
-    Eigen::Matrix<double, 5, Eigen::Dynamic> tile_obs_;
-    Eigen::VectorXd tile_prev_f_, gain_cumulative_, gain_x_, gain_y_;
-    Eigen::VectorXd correction_;  // per particle: log prior / proposal of this frame's landings
-    std::vector<int> gain_tiles_;
-    int gain_count_ = 0;
-    bool have_prev_tiles_ = false;
-    double body_seen_n_ = 0.0;  // the largest total force seen
     double since_start_s_ = 0.0;  // time since the filter (re)started
-    double body_n_est_ = 0.0;     // the body weight (load_prior_sigma)
-    double frame_dt_ = 0.05;      // this frame's step
-    int shown_group_ = -1;        // the label group the estimate came from (label_groups)
-    bool proposals_on_ = true;    // this step of the gait model may use the frame's landings
-    double load_ref_n_ = 0.0;   // the most one foot may carry
-    double load_lam_[2] = {0.0, 0.0};  // the load prior's inverse variances, walking and standing
-    // The rolling sole's 16 points (4 regions x 2 x 2) from the foot's midpoint, along it and
-    // to its left, per foot (the right one mirrored): from the config, once.
-    double sole_along_[2][16] = {}, sole_left_[2][16] = {};
-    double sole_centre_along_[2][4] = {}, sole_centre_left_[2][4] = {};  // the regions' centres
-    double sole_half_along_[4] = {}, sole_half_across_[4] = {};          // and half-spreads
-    // Reciprocals of the config's constants the gait model divides by per particle.
-    struct Inverses {
-        double stance_sigma = 0, angle_sigma = 0, limit_var = 0, toe_out_sigma = 0, stance_roughen_time = 0;
-    } inv_;
 };
 
 }  // namespace niw::track
