@@ -40,6 +40,7 @@ const char* validate(const StanceConfig& c)
     if (!(c.split_m > 0 && c.reach_m > c.split_m)) return "split and reach: 0 < split < reach";
     if (!(c.swing_time_s > 0 && c.swing_speed_mps > 0)) return "swing time and speed: more than 0";
     if (!(c.grow_s > 0 && c.grow_s <= 2)) return "grow time: more than 0, at most 2 s";
+    if (!(c.jump_m > 0 && c.jump_speed_mps > 0)) return "jump: distance and speed more than 0";
     if (!(c.lag_s >= 0 && c.lag_s <= StanceConfig::max_lag_s)) return "lag: 0 to 2 s";
     return nullptr;
 }
@@ -126,6 +127,17 @@ FrameStatus StanceTracker::update(double t_s, std::span<const float> frame)
             continue;
         }
         Stance& s = stances_[static_cast<std::size_t>(slot)];
+        if (dist(c.position, s.cop) > std::max(config_.jump_m, config_.jump_speed_mps * (t_s - last_t_))) {
+            // The contact extraction hands a lifting foot's last tile to the foot landing
+            // beside it (floor/contacts.hpp): its centre of pressure jumps farther in one
+            // frame than a foot rolls or slides. The stance ended; the load is a new one.
+            s.live = false;
+            begin_stance(c, t_s);
+            slot = (next_slot_ + kStances - 1) % kStances;
+            seen[static_cast<std::size_t>(slot)] = true;
+            branch(slot);
+            continue;
+        }
         seen[static_cast<std::size_t>(slot)] = true;
         s.cop = c.position;
         s.force_n = c.force_n;

@@ -50,6 +50,11 @@ struct StanceConfig {
     double roll_full_m = 0.05;    // ... from this on it has (heel to toe: heel anchor and heading)
     double roll_max_m = 0.24;     // farther than a sole rolls: the foot slides (follow its load)
     double landing_heel_share = 0.6;  // before the roll shows, this share of the heel offset along the walker's heading
+    // A contact's centre of pressure moving farther than this in one frame (and faster than
+    // jump_speed_mps) is another foot's load handed the contact's id: a new stance. Rolls
+    // and slides move at most 4-7 cm a frame at 20 Hz (tuning seeds), hand-overs 8-17 cm.
+    double jump_m = 0.06;
+    double jump_speed_mps = 1.5;
     double smooth_roll_m = 0.12;  // smoother: a roll this long spans the sole (midpoint = its middle)
 
     // Motion (log-scores of a labelling at a stance's birth and when its roll shows heading).
