@@ -269,12 +269,24 @@ void StanceTracker::branch(int slot)
             if (other_live >= 0) {
                 const Stance& o = stances_[static_cast<std::size_t>(other_live)];
                 if (dist(s.first, o.cop) > config_.reach_m) score += config_.log_unreachable;
-                if (h.psi_known) {
+                // The heading: the labelling's, or for a walker who has just come in over an
+                // edge (nothing rolled yet) towards the floor's centre, known less well.
+                double psi = h.psi, psi_sigma = config_.psi_heading_sigma_rad;
+                bool heading = h.psi_known;
+                if (!heading && config_.entry_heading_sigma_rad > 0) {
+                    const double ex = std::min(o.first.x_m, g_.width_m() - o.first.x_m);
+                    const double ey = std::min(o.first.y_m, g_.depth_m() - o.first.y_m);
+                    if (std::min(ex, ey) < config_.entry_edge_m) {
+                        psi = std::atan2(g_.depth_m() / 2 - o.first.y_m, g_.width_m() / 2 - o.first.x_m);
+                        psi_sigma = config_.entry_heading_sigma_rad;
+                        heading = true;
+                    }
+                }
+                if (heading) {
                     const double dx = s.first.x_m - o.cop.x_m, dy = s.first.y_m - o.cop.y_m;
-                    const double lat = -dx * std::sin(h.psi) + dy * std::cos(h.psi);
-                    const double along = dx * std::cos(h.psi) + dy * std::sin(h.psi);
-                    score += log_side(f == 0 ? lat : -lat, along, config_.side_width_m, config_.side_sigma_m,
-                                      config_.psi_heading_sigma_rad);
+                    const double lat = -dx * std::sin(psi) + dy * std::cos(psi);
+                    const double along = dx * std::cos(psi) + dy * std::sin(psi);
+                    score += log_side(f == 0 ? lat : -lat, along, config_.side_width_m, config_.side_sigma_m, psi_sigma);
                 }
                 if (h.last_landed >= 0 && h.foot[static_cast<std::size_t>(h.last_landed)] == f &&
                     !stances_[static_cast<std::size_t>(h.last_landed)].live)

@@ -73,6 +73,11 @@ struct StanceConfig {
     double roll_heading_sigma_rad = 0.25;  // error of a heading read from one roll
     double psi_heading_sigma_rad = 0.5;    // of the walker's last heading (no roll yet)
     double side_width_m = 0.02;    // the logistic's centre: feet this far apart sideways
+    // A walker whose first stance is this near an edge has come in over it: until a roll
+    // shows the heading, the side test takes the heading towards the floor's centre, known
+    // to entry_heading_sigma_rad (0: no side test before a roll).
+    double entry_edge_m = 0.4;
+    double entry_heading_sigma_rad = 0.6;
     // A stance rolling forward (heel to toe) against the heading a labelling has given the
     // walker (from which foot stands left of which) tells the labelling is mirrored: weight
     // of cos(roll direction - that heading) once the roll reaches roll_full_m.
