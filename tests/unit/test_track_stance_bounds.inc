@@ -2,13 +2,15 @@
 // contact state (share of foot-frames), frames with wrong labels from the second footfall.
 // Measured (sim seed 3, 8 s; TrackStance.DISABLED_PrintFigures prints them) x 1.25 + 1 cm, the
 // contact state less 2 points, wrong labels x 1.5 + 3: regression bounds on the figures
-// reached, not the targets (docs/tracking.md has both).
-{FloorScript::cross, 20.0, 0.32, 0.55, 0.44, 0.78, 39},
-{FloorScript::cross, 100.0, 0.30, 0.54, 0.43, 0.77, 162},
-{FloorScript::diagonal, 20.0, 0.43, 0.59, 0.39, 0.65, 40},
-{FloorScript::diagonal, 100.0, 0.42, 0.58, 0.39, 0.63, 189},
-{FloorScript::turn, 20.0, 0.39, 0.55, 0.31, 0.83, 30},
-{FloorScript::turn, 100.0, 0.39, 0.54, 0.30, 0.83, 156},
+// reached, not the targets (docs/tracking.md has both). Each bound is the smaller of the
+// figures measured then and now (cross, diagonal and turn tightened after the hand-over and
+// entry fixes of the stance tracker).
+{FloorScript::cross, 20.0, 0.30, 0.48, 0.35, 0.78, 39},
+{FloorScript::cross, 100.0, 0.28, 0.45, 0.32, 0.77, 95},
+{FloorScript::diagonal, 20.0, 0.40, 0.52, 0.31, 0.70, 27},
+{FloorScript::diagonal, 100.0, 0.39, 0.51, 0.31, 0.66, 123},
+{FloorScript::turn, 20.0, 0.37, 0.51, 0.26, 0.87, 12},
+{FloorScript::turn, 100.0, 0.37, 0.50, 0.25, 0.87, 56},
 {FloorScript::stand, 20.0, 0.03, 0.03, 0.02, 0.98, 3},
 {FloorScript::stand, 100.0, 0.03, 0.03, 0.02, 0.98, 3},
 {FloorScript::one_foot, 20.0, 0.04, 0.04, 0.04, 0.97, 3},
