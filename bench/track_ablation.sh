@@ -4,7 +4,7 @@
 # (cross, diagonal, turn; sim seeds 1-3; 10 s at 20 Hz, the seed's rate; sensor noise 1% of
 # body weight, 0.57 N), tracker seed 1; the figures are the means over the nine walks of
 # niw track's Table 3.1 averages (contact frames / all scored frames), label and contact
-# accuracy. Prints a Markdown table. Usage: bench/track_ablation.sh [RATE] [SECONDS]
+# accuracy; then each filter with one of its parts swapped (--sir-part). Prints a Markdown table. Usage: bench/track_ablation.sh [RATE] [SECONDS]
 set -eu
 top=$(cd "$(dirname "$0")/.." && pwd)
 niw=${NIW:-$top/build/bin/niw}
@@ -18,9 +18,16 @@ for script in cross diagonal turn; do
     walks+=("$script$seed")
   done
 done
-variants=("faithful|" "improved|--improved")
+variants=("faithful|--seed-filter" "improved|--improved")
 for w in gait-model rolling-sole tile-likelihood landing-proposal label-groups limits mean restart resampling; do
   variants+=("without $w|--improved --without $w")
+done
+# One part of a filter swapped (niw/track/sir_parts.hpp), the rest as it is.
+for part in resampler=systematic estimator=map estimator=mean observation=similarity; do
+  variants+=("improved, $part|--improved --sir-part $part")
+done
+for part in resampler=systematic estimator=mean; do
+  variants+=("faithful, $part|--seed-filter --sir-part $part")
 done
 for v in "${variants[@]}"; do
   name=${v%%|*} args=${v#*|}
