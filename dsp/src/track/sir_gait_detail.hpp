@@ -1,6 +1,6 @@
-// Private to dsp/src/track: the SIR gait model's helpers shared by sir_gait.cpp (the
-// rolling sole and the tile likelihood) and sir_gait_motion.cpp (the walking cycle): seed
-// section 3's improved filter (niw/track/sir.hpp, improvements 9-13).
+// Private to dsp/src/track: the SIR gait model's helpers shared by sir_observe.cpp (the
+// rolling sole and the tile likelihood) and sir_gait_motion.cpp, sir_gait_start.cpp (the
+// walking cycle): seed section 3's improved filter (niw/track/sir.hpp, improvements 9-13).
 #pragma once
 
 #include <algorithm>

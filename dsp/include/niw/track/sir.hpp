@@ -14,9 +14,11 @@
 //
 // Improvements on the seed are switches in SirConfig, each off by default (the
 // defaults are the faithful filter, draw for draw) and all on in SirConfig::improved():
-// 1-8 refine the seed's filter (sir.cpp); 9-13 replace its dynamics by a walking cycle,
-// its foot by a rolling sole and S by a likelihood of the tiles' forces and moments
-// (sir_gait.cpp).
+// 1-8 refine the seed's filter's parts (sir_seed.cpp, sir_observe.cpp); 9-13 replace its
+// motion by a walking cycle (sir_gait_motion.cpp, sir_gait_start.cpp), its foot by a
+// rolling sole and S by a likelihood of the tiles' forces and moments (sir_observe.cpp).
+// The filter is a loop over four swappable parts (niw/track/sir_parts.hpp); the switches
+// name the parts (parts_of), and SirTracker takes any other assembly for an ablation.
 #pragma once
 
 #include <array>

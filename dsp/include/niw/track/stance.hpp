@@ -5,6 +5,7 @@
 //                one stance, its pressure centroid followed frame by frame; a stance's
 //                midpoint is read from the centre of pressure's roll (heel to toe: the heel
 //                point and the roll's direction) or, with no roll, the centre of pressure;
+//                a contact whose centre jumps (its id handed to the other foot) is a new one;
 //   motion       a foot in stance stays where its load is (sliding with it); a foot in the
 //                air may land anywhere it can reach: the labelling of each new stance is
 //                scored by reach from the foot's last stance and the other foot, the left
