@@ -68,6 +68,25 @@ r = json.loads(subprocess.run(["/usr/bin/python3", f"{top}/bench/track_eval.py",
 assert r["rms_contact"] == 0 and r["rms_all"] == 0 and r["swapped_frames"] == 0, r
 assert r["contact_pct"] == 100 and r["off_floor"] == 0 and r["scored"] > 0, r
 PY
+"$niw" sim floor --script cross --rate 20 --seconds 6 -o /dev/null --truth "$work/cross_t.csv" 2>/dev/null
+check "track_eval: the floor rule's bound is the truth clamped to the floor, scored" /usr/bin/python3 - "$top" "$work/cross_t.csv" "$work/clamped.csv" <<'PY'
+import json, subprocess, sys
+top, truth, clamped = sys.argv[1:4]
+rows = open(truth).read().splitlines()
+with open(clamped, "w") as f:
+    f.write(rows[0] + "\n")
+    for r in rows[1:]:
+        v = r.split(",")
+        for i in (1, 2, 5, 6):
+            v[i] = repr(min(max(float(v[i]), 0.0), 6 * 0.3048))
+        f.write(",".join(v) + "\n")
+run = lambda est: json.loads(subprocess.run(["/usr/bin/python3", f"{top}/bench/track_eval.py", truth, est, "--json"],
+                                           check=True, capture_output=True, text=True).stdout)
+r, c = run(truth), run(clamped)
+assert r["truth_off_floor"] > 0 and r["bound_all"] > 0.05, r  # the walk enters over the edge
+assert abs(c["rms_all"] - r["bound_all"]) < 1e-6 and abs(c["rms_contact"] - r["bound_contact"]) < 1e-6, (r, c)
+assert c["off_floor"] == 0, c
+PY
 # labels crossed from the start: swapped in every frame from the second footfall on
 /usr/bin/python3 - "$work/tp.csv" "$work/x.csv" <<'PY'
 import sys
