@@ -5,6 +5,7 @@
 //                one stance, its pressure centroid followed frame by frame; a stance's
 //                midpoint is read from the centre of pressure's roll (heel to toe: the heel
 //                point and the roll's direction) or, with no roll, the centre of pressure;
+//                a contact whose centre jumps (its id handed to the other foot) is a new one;
 //   motion       a foot in stance stays where its load is (sliding with it); a foot in the
 //                air may land anywhere it can reach: the labelling of each new stance is
 //                scored by reach from the foot's last stance and the other foot, the left
@@ -50,6 +51,11 @@ struct StanceConfig {
     double roll_full_m = 0.05;    // ... from this on it has (heel to toe: heel anchor and heading)
     double roll_max_m = 0.24;     // farther than a sole rolls: the foot slides (follow its load)
     double landing_heel_share = 0.6;  // before the roll shows, this share of the heel offset along the walker's heading
+    // A contact's centre of pressure moving farther than this in one frame (and faster than
+    // jump_speed_mps) is another foot's load handed the contact's id: a new stance. Rolls
+    // and slides move at most 4-7 cm a frame at 20 Hz (tuning seeds), hand-overs 8-17 cm.
+    double jump_m = 0.06;
+    double jump_speed_mps = 1.5;
     double smooth_roll_m = 0.12;  // smoother: a roll this long spans the sole (midpoint = its middle)
 
     // Motion (log-scores of a labelling at a stance's birth and when its roll shows heading).
@@ -68,6 +74,11 @@ struct StanceConfig {
     double roll_heading_sigma_rad = 0.25;  // error of a heading read from one roll
     double psi_heading_sigma_rad = 0.5;    // of the walker's last heading (no roll yet)
     double side_width_m = 0.02;    // the logistic's centre: feet this far apart sideways
+    // A walker whose first stance is this near an edge has come in over it: until a roll
+    // shows the heading, the side test takes the heading towards the floor's centre, known
+    // to entry_heading_sigma_rad (0: no side test before a roll).
+    double entry_edge_m = 0.4;
+    double entry_heading_sigma_rad = 0.6;
     // A stance rolling forward (heel to toe) against the heading a labelling has given the
     // walker (from which foot stands left of which) tells the labelling is mirrored: weight
     // of cos(roll direction - that heading) once the roll reaches roll_full_m.
