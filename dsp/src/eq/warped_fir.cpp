@@ -7,8 +7,9 @@
 // output) is the same for any chunking. With steady taps four stages share one pass over
 // the chunk (fused_stages: the chunk is read and written once per four stages, and their
 // four recursions overlap), with every operation and the order of the sums unchanged, so
-// the output is bit for bit that of single stages. The bank does the same four channels
-// per vector.
+// the output is bit for bit that of single stages. Ramping taps are held over each step of
+// the ramp, so a ramping chunk is a few steady segments through the same fused pass. The
+// bank does the same four channels per vector.
 #include "niw/eq/warped_fir.hpp"
 
 #include <algorithm>
@@ -74,56 +75,76 @@ inline void fused_stages(std::size_t k, std::size_t K, std::size_t m, C lam, V* 
     if (k + N - 1 == K - 1) z[(k + N - 1) * stride + g] = zz[N];
 }
 
-// The same N stages with ramping taps: stage j's tap at sample i is tg + df * pos[i],
-// pos[i] the samples left in the ramp after sample i (0 once it has ended).
+// The same N stages with ramping taps, held over the ramp's steps: the chunk is split
+// into segments (seg_end[s] is the sample after segment s) within which every tap is
+// steady, stage j's tap in segment s being tg + df * hold[s] (hold: the samples left in
+// the ramp when that step began; 0 once it has ended). Inside a segment the arithmetic is
+// fused_stages', so a ramping pass costs what a steady one does.
 template <std::size_t N, class V, class C>
-inline void fused_ramp_stages(std::size_t k, std::size_t K, std::size_t m, C lam, V* a, V* y, V* z, const V* tg,
-                              const V* df, const V* pos, std::size_t stride, std::size_t g)
+inline void fused_ramp_stages(std::size_t k, std::size_t K, const std::size_t* seg_end, std::size_t segs, C lam, V* a,
+                              V* y, V* z, const V* tg, const V* df, const V* hold, std::size_t stride, std::size_t g)
 {
-    V zz[N + 1], tt[N], dd[N];
+    V zz[N + 1], cc[N];
 #pragma GCC unroll 16
     for (std::size_t j = 0; j <= N; ++j) zz[j] = z[(k - 1 + j) * stride + g];
+    std::size_t i = 0;
+    for (std::size_t s = 0; s < segs; ++s) {
+        const V h = hold[s * stride + g];
 #pragma GCC unroll 16
-    for (std::size_t j = 0; j < N; ++j) {
-        tt[j] = tg[(k + j) * stride + g];
-        dd[j] = df[(k + j) * stride + g];
-    }
-    for (std::size_t i = 0; i < m; ++i) {
-        V x = a[i * stride + g];
-        V acc = y[i * stride + g];
-        const V p = pos[i * stride + g];
+        for (std::size_t j = 0; j < N; ++j) cc[j] = tg[(k + j) * stride + g] + df[(k + j) * stride + g] * h;
+        for (const std::size_t e = seg_end[s]; i < e; ++i) {
+            V x = a[i * stride + g];
+            V acc = y[i * stride + g];
 #pragma GCC unroll 16
-        for (std::size_t j = 0; j < N; ++j) {
-            const V v = zz[j] + lam * (zz[j + 1] - x);
-            zz[j] = x;
-            x = v;
-            acc += (tt[j] + dd[j] * p) * v;
+            for (std::size_t j = 0; j < N; ++j) {
+                const V v = zz[j] + lam * (zz[j + 1] - x);
+                zz[j] = x;
+                x = v;
+                acc += cc[j] * v;
+            }
+            zz[N] = x;
+            a[i * stride + g] = x;
+            y[i * stride + g] = acc;
         }
-        zz[N] = x;
-        a[i * stride + g] = x;
-        y[i * stride + g] = acc;
     }
 #pragma GCC unroll 16
     for (std::size_t j = 0; j < N; ++j) z[(k - 1 + j) * stride + g] = zz[j];
     if (k + N - 1 == K - 1) z[(k + N - 1) * stride + g] = zz[N];
 }
 
-// Stages k0 .. K-1 of the chain, four at a time and the rest one by one, steady or ramping.
+// The ramp's segments in a chunk of m samples starting `phase` samples into a step:
+// seg_start[s] / seg_end[s]; a segment ends where a step does. Returns the count.
+inline std::size_t ramp_segments(std::size_t phase, std::size_t m, std::size_t* seg_start, std::size_t* seg_end)
+{
+    std::size_t s = 0;
+    for (std::size_t i = 0; i < m; ++s) {
+        seg_start[s] = i;
+        i = std::min(m, i + kRampStepSamples - (phase + i) % kRampStepSamples);
+        seg_end[s] = i;
+    }
+    return s;
+}
+
+// Stages 1 .. K-1 of the chain, four at a time and the rest one by one, steady or ramping.
 template <class V, class C>
 inline void run_stages(std::size_t K, std::size_t m, C lam, V* a, V* y, V* z, const V* cur, const V* tg, const V* df,
-                       const V* pos, bool ramp, std::size_t stride, std::size_t g)
+                       const V* hold, const std::size_t* seg_end, std::size_t segs, bool ramp, std::size_t stride,
+                       std::size_t g)
 {
     std::size_t k = 1;
     for (; k + kFused - 1 < K; k += kFused) {
-        if (ramp) fused_ramp_stages<kFused, V, C>(k, K, m, lam, a, y, z, tg, df, pos, stride, g);
+        if (ramp) fused_ramp_stages<kFused, V, C>(k, K, seg_end, segs, lam, a, y, z, tg, df, hold, stride, g);
         else fused_stages<kFused, V, C>(k, K, m, lam, a, y, z, cur, stride, g);
     }
     for (; k < K; ++k) {
-        if (ramp) fused_ramp_stages<1, V, C>(k, K, m, lam, a, y, z, tg, df, pos, stride, g);
+        if (ramp) fused_ramp_stages<1, V, C>(k, K, seg_end, segs, lam, a, y, z, tg, df, hold, stride, g);
         else fused_stages<1, V, C>(k, K, m, lam, a, y, z, cur, stride, g);
     }
     if (K == 1) z[g] = a[(m - 1) * stride + g];
 }
+
+// The most segments a chunk of `chunk` samples splits into (a partial step at each end).
+constexpr std::size_t max_segments(std::size_t chunk) { return chunk / kRampStepSamples + 2; }
 
 }  // namespace
 
@@ -139,7 +160,6 @@ WarpedFir::WarpedFir(std::size_t max_taps, double lambda, std::size_t ramp_sampl
     z_.assign(max_taps, 0.0f);
     a_.assign(kWarpedFirChunk, 0.0f);
     y_.assign(kWarpedFirChunk, 0.0f);
-    pos_.assign(kWarpedFirChunk, 0.0f);
 }
 
 void WarpedFir::reset() { std::fill(z_.begin(), z_.end(), 0.0f); }
@@ -152,6 +172,7 @@ void WarpedFir::set_taps_now(std::span<const double> taps)
     for (std::size_t k = 0; k < cur_.size(); ++k) cur_[k] = tgf_[k] = static_cast<float>(target_[k]);
     std::fill(step_.begin(), step_.end(), 0.0f);
     ramp_left_ = 0;
+    hold_ = 0.0f;
 }
 
 void WarpedFir::set_taps(std::span<const double> taps)
@@ -168,6 +189,7 @@ void WarpedFir::set_taps(std::span<const double> taps)
         step_[k] = ramp_step(cur_[k], tgf_[k], static_cast<double>(ramp_len_));
     }
     ramp_left_ = ramp_len_;
+    hold_ = static_cast<float>(ramp_len_);  // tgf_ + step_ * hold_ is the taps in use now
 }
 
 std::size_t WarpedFir::process(const float* in, float* out, std::size_t n) noexcept
@@ -179,7 +201,9 @@ std::size_t WarpedFir::process(const float* in, float* out, std::size_t n) noexc
     float* a = a_.data();
     float* y = y_.data();
     float* z = z_.data();
-    float* pos = pos_.data();
+    constexpr std::size_t S = max_segments(kWarpedFirChunk);
+    std::size_t seg_start[S], seg_end[S];
+    float holds[S];
     while (n > 0) {
         const std::size_t m = std::min(n, kWarpedFirChunk);
         for (std::size_t i = 0; i < m; ++i) {
@@ -190,21 +214,28 @@ std::size_t WarpedFir::process(const float* in, float* out, std::size_t n) noexc
             }
             a[i] = x;
         }
-        const bool ramp = ramp_left_ > 0;
+        const bool ramp = ramping();
+        std::size_t segs = 0;
         if (ramp) {
+            segs = ramp_segments(phase_, m, seg_start, seg_end);
             const float left = static_cast<float>(ramp_left_);
-            for (std::size_t i = 0; i < m; ++i) pos[i] = std::max(left - static_cast<float>(i + 1), 0.0f);
-            for (std::size_t i = 0; i < m; ++i) y[i] = (tgf_[0] + step_[0] * pos[i]) * a[i];
+            for (std::size_t s = 0; s < segs; ++s) {
+                holds[s] = s == 0 && phase_ != 0 ? hold_ : std::max(left - static_cast<float>(seg_start[s]), 0.0f);
+                const float c0 = tgf_[0] + step_[0] * holds[s];
+                for (std::size_t i = seg_start[s]; i < seg_end[s]; ++i) y[i] = c0 * a[i];
+            }
         } else {
             for (std::size_t i = 0; i < m; ++i) y[i] = cur_[0] * a[i];
         }
-        run_stages<float, float>(K, m, lam, a, y, z, cur_.data(), tgf_.data(), step_.data(), pos, ramp, 1, 0);
+        run_stages<float, float>(K, m, lam, a, y, z, cur_.data(), tgf_.data(), step_.data(), holds, seg_end, segs, ramp,
+                                 1, 0);
         std::memcpy(out, y, m * sizeof(float));
         if (ramp) {
             ramp_left_ -= std::min(ramp_left_, m);
-            const float left = static_cast<float>(ramp_left_);
-            for (std::size_t k = 0; k < K; ++k) cur_[k] = tgf_[k] + step_[k] * left;
+            hold_ = holds[segs - 1];
+            for (std::size_t k = 0; k < K; ++k) cur_[k] = tgf_[k] + step_[k] * hold_;
         }
+        phase_ = (phase_ + m) % kRampStepSamples;
         in += m;
         out += m;
         n -= m;
@@ -227,8 +258,11 @@ struct WarpedFirBank::Impl {
     std::size_t ramp_len;
     std::vector<v4sf> target, step, cur;  // [k * groups + g]
     std::vector<v4sf> z;                  // [k * groups + g]
-    std::vector<v4sf> a, y, pos;          // [i * groups + g]
+    std::vector<v4sf> a, y;               // [i * groups + g]
+    std::vector<v4sf> holds;              // [segment * groups + g]: one chunk's held positions
     std::vector<v4sf> left;               // [g]: each channel's samples left in its ramp
+    std::vector<v4sf> hold;               // [g]: the samples left when the current step began
+    std::size_t phase = 0;                // samples into the current step (all channels)
 };
 
 WarpedFirBank::WarpedFirBank(int channels, std::size_t max_taps, double lambda, std::size_t ramp_samples)
@@ -250,8 +284,9 @@ WarpedFirBank::WarpedFirBank(int channels, std::size_t max_taps, double lambda, 
     d.z.assign(kg, zero);
     d.a.assign(kBankChunk * static_cast<std::size_t>(d.groups), zero);
     d.y.assign(kBankChunk * static_cast<std::size_t>(d.groups), zero);
-    d.pos.assign(kBankChunk * static_cast<std::size_t>(d.groups), zero);
+    d.holds.assign(max_segments(kBankChunk) * static_cast<std::size_t>(d.groups), zero);
     d.left.assign(static_cast<std::size_t>(d.groups), zero);
+    d.hold.assign(static_cast<std::size_t>(d.groups), zero);
 }
 
 WarpedFirBank::~WarpedFirBank() { delete impl_; }
@@ -280,6 +315,7 @@ void WarpedFirBank::assign_taps(int channel, std::span<const double> taps, std::
         }
     }
     d.left[g][l] = static_cast<float>(ramp_len);
+    d.hold[g][l] = static_cast<float>(ramp_len);
 }
 
 void WarpedFirBank::set_taps(int channel, std::span<const double> taps)
@@ -294,9 +330,9 @@ void WarpedFirBank::set_taps_now(int channel, std::span<const double> taps)
 
 bool WarpedFirBank::ramping() const
 {
-    for (const v4sf& v : impl_->left)
+    for (std::size_t g = 0; g < impl_->left.size(); ++g)
         for (int l = 0; l < 4; ++l)
-            if (v[l] > 0) return true;
+            if (impl_->left[g][l] > 0 || impl_->hold[g][l] > 0) return true;
     return false;
 }
 
@@ -314,7 +350,8 @@ std::size_t WarpedFirBank::process(const float* const* in, float* const* out, st
     v4sf* a = d.a.data();
     v4sf* y = d.y.data();
     v4sf* z = d.z.data();
-    v4sf* pos = d.pos.data();
+    v4sf* holds = d.holds.data();
+    std::size_t seg_start[max_segments(kBankChunk)], seg_end[max_segments(kBankChunk)];
     while (done < n) {
         const std::size_t m = std::min(n - done, kBankChunk);
         // Every input of the chunk is read before any output is written (Pd may hand a
@@ -328,28 +365,35 @@ std::size_t WarpedFirBank::process(const float* const* in, float* const* out, st
                 }
                 a[i * G + c / 4][c % 4] = x;
             }
+        const std::size_t segs = ramp_segments(d.phase, m, seg_start, seg_end);
         for (std::size_t g = 0; g < G; ++g) {
-            const v4sf L = d.left[g];
-            const bool ramp = L[0] > 0 || L[1] > 0 || L[2] > 0 || L[3] > 0;
+            const v4sf L = d.left[g], Hd = d.hold[g];
+            const bool ramp = L[0] > 0 || L[1] > 0 || L[2] > 0 || L[3] > 0 || Hd[0] > 0 || Hd[1] > 0 || Hd[2] > 0 ||
+                              Hd[3] > 0;
             if (ramp) {
-                for (std::size_t i = 0; i < m; ++i) {
-                    const v4sf p = L - static_cast<float>(i + 1);
-                    pos[i * G + g] = p > zero ? p : zero;
+                for (std::size_t s = 0; s < segs; ++s) {
+                    const v4sf p = L - static_cast<float>(seg_start[s]);
+                    const v4sf h = s == 0 && d.phase != 0 ? Hd : (p > zero ? p : zero);
+                    holds[s * G + g] = h;
+                    const v4sf c0 = d.target[g] + d.step[g] * h;
+                    for (std::size_t i = seg_start[s]; i < seg_end[s]; ++i) y[i * G + g] = c0 * a[i * G + g];
                 }
-                for (std::size_t i = 0; i < m; ++i) y[i * G + g] = (d.target[g] + d.step[g] * pos[i * G + g]) * a[i * G + g];
             } else {
                 for (std::size_t i = 0; i < m; ++i) y[i * G + g] = d.cur[g] * a[i * G + g];
             }
-            run_stages<v4sf, v4sf>(K, m, lamv, a, y, z, d.cur.data(), d.target.data(), d.step.data(), pos, ramp, G, g);
+            run_stages<v4sf, v4sf>(K, m, lamv, a, y, z, d.cur.data(), d.target.data(), d.step.data(), holds, seg_end,
+                                   segs, ramp, G, g);
             if (ramp) {
                 const v4sf next = L - static_cast<float>(m);
                 d.left[g] = next > zero ? next : zero;
-                const v4sf left = d.left[g];
-                for (std::size_t k = 0; k < K; ++k) d.cur[k * G + g] = d.target[k * G + g] + d.step[k * G + g] * left;
+                const v4sf h = holds[(segs - 1) * G + g];
+                d.hold[g] = h;
+                for (std::size_t k = 0; k < K; ++k) d.cur[k * G + g] = d.target[k * G + g] + d.step[k * G + g] * h;
             }
         }
         for (std::size_t c = 0; c < C; ++c)
             for (std::size_t i = 0; i < m; ++i) out[c][done + i] = y[i * G + c / 4][c % 4];
+        d.phase = (d.phase + m) % kRampStepSamples;
         done += m;
     }
     return bad;

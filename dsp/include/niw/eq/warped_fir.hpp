@@ -1,10 +1,11 @@
 // The run-time filter of every equaliser the designs produce (seed section 4): a FIR
 // whose unit delays are the allpass D(z) = (z^-1 - lambda) / (1 - lambda z^-1) (Löllmann
 // and Vary 2007; lambda = 0 is a plain FIR). Taps change at a control rate without clicks:
-// every tap moves linearly from where it is to its new value over a ramp, on the same
-// allpass chain (no second filter, no state jump), so the output's sample-to-sample jump
-// stays bounded by the signal's own. process() allocates nothing, flushes denormals, and
-// gives the same samples whatever the block sizes.
+// every tap moves from where it is to its new value over a ramp, in short equal steps
+// (kRampStepSamples), on the same allpass chain (no second filter, no state jump), so
+// the output's sample-to-sample jump stays bounded by the signal's own. process()
+// allocates nothing, flushes denormals, and gives the same samples whatever the block
+// sizes.
 //
 // WarpedFir is one channel; WarpedFirBank runs many channels (one tile each) in lockstep,
 // four channels per SSE vector, for the floor's 36 outputs.
@@ -37,19 +38,20 @@ public:
     double lambda() const { return lambda_; }
     std::size_t max_taps() const { return cur_.size(); }
     std::span<const double> target_taps() const { return target_; }
-    bool ramping() const { return ramp_left_ > 0; }
+    bool ramping() const { return ramp_left_ > 0 || hold_ > 0; }
 
 private:
     double lambda_;
     std::size_t ramp_len_;
     std::size_t ramp_left_ = 0;
+    float hold_ = 0.0f;            // the samples left in the ramp when the current step began
+    std::size_t phase_ = 0;        // samples into the current step
     std::vector<double> target_;   // where the taps go
     std::vector<float> tgf_;       // the same in float, as the filter runs them
     std::vector<float> step_;      // the ramp in progress: per sample, towards the target
     std::vector<float> cur_;       // the taps in use now
     std::vector<float> z_;         // s_k[n-1] for each point of the chain
     std::vector<float> a_, y_;     // one chunk of a chain point and of the output
-    std::vector<float> pos_;       // one chunk of ramp positions (samples left after each)
 };
 
 // C channels of warped FIRs with one lambda, each channel with its own taps.
@@ -85,5 +87,12 @@ private:
 // The chunk process() works in (any block size is split into these; results do not
 // depend on it).
 inline constexpr std::size_t kWarpedFirChunk = 128;
+
+// A ramp moves the taps in steps of this many samples (a staircase, held in between), so
+// a ramping pass costs what a steady one does; the steps fall on multiples of it counted
+// from the filter's first sample (in Pd every block starts one, so a bank channel and a
+// single filter step together). A 20 ms ramp at 48 kHz has 120 steps, each a 120th of
+// the change: the jumps stay within the signal's own sample-to-sample steps.
+inline constexpr std::size_t kRampStepSamples = 8;
 
 }  // namespace niw::eq
