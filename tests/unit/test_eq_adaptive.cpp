@@ -5,6 +5,7 @@
 // entries refused, the table unchanged.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -101,4 +102,43 @@ TEST(EqAdaptive, PresetsInterpolateBetweenUsersAndAreExactOnAKnownOne)
     EXPECT_NEAR(h[0], 1.0, 1e-12);
     EXPECT_THROW(t.add(std::vector<double>{1.0}, std::vector<double>{1.0, 1.0}), std::invalid_argument);
     EXPECT_THROW(t.preset_for(std::vector<double>{1.0}, g), std::invalid_argument);
+}
+
+// The default blend picks, per pair of rows, the aligned morph where a feature moves by
+// more than LoadGainTable::kMorphBands bands and the dB mix where it stays put: a -12 dB
+// notch 6 bands wide moving 5 bands comes out halfway as one notch at the middle (the dB
+// mix would give two half-deep ones); moving half a band, the blend is the dB mix's, to
+// the bit.
+TEST(EqAdaptive, TheDefaultBlendMorphsMovingNotchesAndMixesStillOnes)
+{
+    auto notch = [](double centre) {
+        std::vector<double> g(64);
+        for (std::size_t i = 0; i < g.size(); ++i) {
+            const double d = (static_cast<double>(i) - centre) / 3.0;
+            g[i] = std::pow(10.0, -12.0 * std::exp(-d * d) / 20.0);
+        }
+        return g;
+    };
+    auto halfway = [&](double a, double b, LoadGainTable::Blend blend, double& moved) {
+        LoadGainTable t;
+        t.set_blend(blend);
+        t.add(0.0, notch(a));
+        t.add(500.0, notch(b));
+        moved = t.displacement(0);
+        std::vector<double> out(64);
+        t.gains_at(250.0, out);
+        return out;
+    };
+    double moved = 0.0;
+    const auto far = halfway(20.0, 25.0, LoadGainTable::Blend::automatic, moved);
+    EXPECT_GT(moved, LoadGainTable::kMorphBands);
+    double far_moved = 0.0;
+    EXPECT_EQ(far, halfway(20.0, 25.0, LoadGainTable::Blend::aligned, far_moved));
+    const auto deepest = std::min_element(far.begin(), far.end()) - far.begin();
+    EXPECT_NEAR(static_cast<double>(deepest), 22.5, 1.0);
+    EXPECT_LT(20 * std::log10(far[static_cast<std::size_t>(deepest)]), -10.0);
+    const auto near = halfway(20.0, 20.5, LoadGainTable::Blend::automatic, moved);
+    EXPECT_LE(moved, LoadGainTable::kMorphBands);
+    double near_moved = 0.0;
+    EXPECT_EQ(near, halfway(20.0, 20.5, LoadGainTable::Blend::per_band, near_moved));
 }

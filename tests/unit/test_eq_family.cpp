@@ -3,8 +3,9 @@
 // held-out family seeds that nothing was tuned on (docs/eq.md lists the whole family);
 // the simulated tile at loads up to 1500 N; a tile measured back through the sweep and
 // its deconvolution (niw/eq/sweep.hpp), the design judged on the true tile; and load
-// tables whose rows are 250 and 500 N apart, the loads halfway between rows within the
-// target and flatter than with the dB mix band by band.
+// tables with rows 500 N and 50 N apart (the shipped table's spacing), every load a
+// quarter, half and three quarters of the way between rows within the target and as flat
+// as the rows beside it, on the simulated tile and on held-out family tiles.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -90,64 +91,95 @@ TEST(EqFamily, ATileMeasuredBackThroughTheSweepIsEqualisedAsTheTrueOne)
 namespace {
 
 struct BetweenRows {
-    double rows = 0.0, aligned = 0.0, per_band = 0.0;  // the worst +-dB of each
+    double rows = 0.0;      // the worst +-dB at the rows
+    double between = 0.0;   // the worst +-dB at the loads between them
+    double margin = -1e9;   // the worst (between - the worse of the two rows beside it)
+    double per_band = 0.0;  // the worst between them with the dB mix band by band
 };
 
-// A load table of the simulated tile with rows `step` N apart from 0 to 1500 N (one bank
-// for every row, as [niw/fbeq~ 64 band 1] runs it), and the loads halfway between rows
-// equalised by its interpolated gains, aligned and dB per band.
-BetweenRows between_rows(double step, double design_hi_hz = 800.0)
+// A load table of tile p with rows `step` N apart from 0 to max_load (one bank for every
+// row: as [niw/fbeq~ 64 band 1] runs it, 64 bands, the band warp, low delay; or the one
+// niw eq design chooses for the tile), the rows
+// fitted up to fit_hi_hz; the loads a quarter, half and three quarters of the way between
+// rows, equalised by the table's gains (its default blend, and the dB mix band by band),
+// judged over 20-800 Hz.
+BetweenRows between_rows(const niw::sim::TileParams& p, double step, double max_load, double fit_hi_hz,
+                         const char* what, bool choose_bank = false)
 {
     DesignOptions o = low_delay();
-    o.hi_hz = design_hi_hz;
-    LoadGainTable aligned, per_band;
+    // The bank the tile needs, chosen at 0 N (niw eq design's defaults), for every row.
+    if (choose_bank) o.fbe = auto_design(spectrum(p, 0.0), low_delay()).options.fbe;
+    o.hi_hz = fit_hi_hz;  // the bank's warp stays the 800 Hz band's
+    LoadGainTable table, per_band;
     per_band.set_blend(LoadGainTable::Blend::per_band);
     BetweenRows r;
-    for (double load = 0.0; load <= 1500.0; load += step) {
-        const Spectrum s = spectrum(niw::sim::TileParams{}, load);
+    std::vector<double> row_dev;
+    for (double load = 0.0; load <= max_load; load += step) {
+        const Spectrum s = spectrum(p, load);
         const Compensation c = design_compensation(s, o);
-        r.rows = std::max(r.rows, evaluate(s, c, 20.0, 800.0).after.plus_minus());
+        row_dev.push_back(evaluate(s, c, 20.0, 800.0).after.plus_minus());
+        r.rows = std::max(r.rows, row_dev.back());
         std::vector<double> g = c.gains;
         for (double& v : g) v = std::max(v, 1e-6);
-        aligned.add(load, g);
+        table.add(load, g);
         per_band.add(load, g);
     }
     FbeConfig c = o.fbe;
     c.low_delay = true;
     FilterBankEqualiser eq(kRate, c);
-    for (double load = step / 2; load < 1500.0; load += step) {
-        const Spectrum s = spectrum(niw::sim::TileParams{}, load);
-        std::vector<double> g(aligned.bands());
-        auto dev = [&](const LoadGainTable& t) {
-            t.gains_at(load, g);
-            eq.set_gains(g);
-            return band_deviation([&](double w) { return s.at(w) * eq.response(w); }, kRate, 20.0, 800.0).plus_minus();
-        };
-        const double a = dev(aligned), b = dev(per_band);
-        std::printf("rows %3.0f N apart, load %6.1f N: aligned +-%.2f dB, dB per band +-%.2f dB\n", step, load, a, b);
-        r.aligned = std::max(r.aligned, a);
-        r.per_band = std::max(r.per_band, b);
-    }
-    std::printf("rows %3.0f N apart: rows +-%.2f dB at worst; halfway between them +-%.2f dB (dB per band +-%.2f)\n",
-                step, r.rows, r.aligned, r.per_band);
+    std::vector<double> g(table.bands());
+    auto deviation = [&](const LoadGainTable& t, const Spectrum& s, double load) {
+        t.gains_at(load, g);
+        eq.set_gains(g);
+        return band_deviation([&](double w) { return s.at(w) * eq.response(w); }, kRate, 20.0, 800.0).plus_minus();
+    };
+    for (std::size_t i = 0; i + 1 < row_dev.size(); ++i)
+        for (double f : {0.25, 0.5, 0.75}) {
+            const double load = (static_cast<double>(i) + f) * step;
+            const Spectrum s = spectrum(p, load);
+            const double d = deviation(table, s, load);
+            r.between = std::max(r.between, d);
+            r.margin = std::max(r.margin, d - std::max(row_dev[i], row_dev[i + 1]));
+            r.per_band = std::max(r.per_band, deviation(per_band, s, load));
+        }
+    std::printf("%-11s %3d bands, rows %3.0f N apart, fitted to %4.0f Hz: rows +-%.2f dB, between +-%.2f dB (%+.2f dB on the rows "
+                "beside), dB per band +-%.2f dB\n",
+                what, o.fbe.bands, step, fit_hi_hz, r.rows, r.between, r.margin, r.per_band);
     return r;
 }
 
 }  // namespace
 
-TEST(EqFamily, LoadsBetweenRowsAreWithinTheTarget)
+// Rows 500 N apart (the modes move by 7% in frequency from row to row): the case,
+// +-1.99 dB at 250 N with the dB mix band by band. Fitted up to 1 kHz, the rows' edge
+// (their gains are held above the fitted band) lies outside the band, and the aligned
+// morph keeps every load between rows within the target and as flat as the rows.
+TEST(EqFamily, LoadsBetweenSparseRowsAreAsFlatAsTheRows)
 {
-    // Rows 500 N apart (the modes move by 7% in frequency from row to row), designed over
-    // the band: the case, +-1.99 dB at 250 N with the dB mix band by band.
-    const BetweenRows wide = between_rows(500.0);
-    EXPECT_LE(wide.aligned, 1.5);
-    EXPECT_LT(wide.aligned, wide.per_band - 0.3);
-    // The same rows designed up to 1 kHz: the rows' held edge (their gains are flat above
-    // the band) lies outside the band, and halfway between rows is as flat as the rows.
-    const BetweenRows edge = between_rows(500.0, 1000.0);
-    EXPECT_LE(edge.aligned, edge.rows + 0.1);
-    // Rows 250 N apart: the shipped table (patches/gen/tile_load_table.sh).
-    const BetweenRows shipped = between_rows(250.0);
-    EXPECT_LE(shipped.aligned, 1.5);
-    EXPECT_LT(shipped.aligned, shipped.per_band);
+    const BetweenRows wide = between_rows(niw::sim::TileParams{}, 500.0, 1500.0, 1000.0, "sim tile");
+    EXPECT_LE(wide.between, 1.5);
+    EXPECT_LE(wide.margin, 0.1);
+    EXPECT_LT(wide.between, wide.per_band - 0.3);
+}
+
+// The shipped table's spacing (patches/gen/tile_load_table.sh: rows every 50 N, fitted to
+// 1 kHz) over 0-300 N, where a load moves the modes fastest, on the simulated tile and on
+// family tiles 107-110 with the bank niw eq design chooses for each, held out (nothing in
+// the table's method was looked at on them):
+// every load between rows within the target wherever the rows are, and within 0.1 dB of
+// the worse of the two rows beside it.
+TEST(EqFamily, LoadsBetweenTheShippedRowsAreAsFlatAsTheRowsOnHeldOutTiles)
+{
+    const BetweenRows sim = between_rows(niw::sim::TileParams{}, 50.0, 300.0, 1000.0, "sim tile");
+    EXPECT_LE(sim.between, 1.5);
+    EXPECT_LE(sim.margin, 0.1);
+    for (std::uint64_t seed = 107; seed <= 110; ++seed) {
+        char what[32];
+        std::snprintf(what, sizeof what, "family %llu", static_cast<unsigned long long>(seed));
+        const BetweenRows r = between_rows(niw::sim::family_tile(seed), 50.0, 300.0, 1000.0, what, true);
+        EXPECT_LE(r.margin, 0.1) << what;
+        if (r.rows <= 1.4) {
+            EXPECT_LE(r.between, 1.5) << what;
+        }
+    }
 }

@@ -43,6 +43,7 @@ void LoadGainTable::align(std::size_t i)
     Path& path = paths_[i];
     path.a.clear();
     path.b.clear();
+    path.reach = 0.0;
     if (bands_ < 2) return;
     const int U = static_cast<int>(bands_ - 1) * kUp + 1;
     const int R = std::max(kUp, static_cast<int>(kReach * U));
@@ -104,7 +105,11 @@ void LoadGainTable::align(std::size_t i)
     }
     std::reverse(path.a.begin(), path.a.end());
     std::reverse(path.b.begin(), path.b.end());
+    path.reach = 0.0;
+    for (std::size_t j = 0; j < path.a.size(); ++j) path.reach = std::max(path.reach, std::fabs(path.a[j] - path.b[j]) / kUp);
 }
+
+double LoadGainTable::displacement(std::size_t i) const { return i < paths_.size() ? paths_[i].reach : 0.0; }
 
 void LoadGainTable::add(double load_n, std::span<const double> gains)
 {
@@ -144,7 +149,9 @@ void LoadGainTable::gains_at(double load_n, std::span<double> out) const
     const std::size_t lo = hi - 1;
     const double t = (load_n - loads_[lo]) / (loads_[hi] - loads_[lo]);
     const Path& path = paths_[lo];
-    if (blend_ == Blend::per_band || path.a.size() < 2) {
+    const bool per_band =
+        blend_ == Blend::per_band || (blend_ == Blend::automatic && displacement(lo) <= kMorphBands);
+    if (per_band || path.a.size() < 2) {
         for (std::size_t b = 0; b < bands_; ++b) out[b] = std::pow(10.0, ((1.0 - t) * db_[lo][b] + t * db_[hi][b]) / 20.0);
         return;
     }

@@ -38,21 +38,28 @@ public:
     std::size_t size() const { return loads_.size(); }
     std::span<const double> loads() const { return loads_; }
 
-    // How a load between rows is made: `aligned` (above; the default) or `per_band` (the
-    // dB mix band by band, as before the alignment).
-    enum class Blend { aligned, per_band };
+    // How a load between rows is made: `aligned` (above), `per_band` (the dB mix band by
+    // band, as before the alignment), or `automatic` (the default): per pair of rows, the
+    // aligned morph where the alignment moves a feature by more than kMorphBands bands,
+    // else the dB mix (rows that close share their features' places; aligning them only
+    // adds the alignment's own quantisation: docs/eq.md has the figures).
+    enum class Blend { aligned, per_band, automatic };
     void set_blend(Blend b) { blend_ = b; }
     Blend blend() const { return blend_; }
+    static constexpr double kMorphBands = 1.5;
+    // The largest distance (in bands) the alignment of rows i and i + 1 moves a feature.
+    double displacement(std::size_t i) const;
 
 private:
     // The alignment of row i with row i + 1: pairs of positions (fine index units, kUp
     // per band) along the warping path, both ascending.
     struct Path {
         std::vector<double> a, b;
+        double reach = 0.0;  // the largest |a - b|, in bands
     };
     void align(std::size_t i);
     std::size_t bands_ = 0;
-    Blend blend_ = Blend::aligned;
+    Blend blend_ = Blend::automatic;
     std::vector<double> loads_;           // ascending
     std::vector<std::vector<double>> db_; // per load, per band
     std::vector<Path> paths_;             // per adjacent pair of loads
