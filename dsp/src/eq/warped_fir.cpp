@@ -15,9 +15,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <stdexcept>
 
 #include "denormals.hpp"
+#include "warped_fir_avx.hpp"
+#include "warped_fir_kernel.hpp"
 #include "niw/eq/warp.hpp"
 
 namespace niw::eq {
@@ -39,79 +42,6 @@ void check_taps(std::span<const double> taps, std::size_t max_taps)
 // samples a single filter gives, to the bit, ramps included.
 inline float ramp_step(float now, float target, double len) { return static_cast<float>((now - target) / len); }
 
-// N stages k .. k+N-1 of the chain in one pass over the chunk, with steady taps: the
-// chunk is read and written once instead of N times, and the N recursions overlap. Each
-// stage's arithmetic, and the order of the additions into y, is that of N single passes,
-// so the samples are the same to the bit. z[j] holds s_j[n-1]; z[k+N-1] is the next
-// stage's starting point and is only written here when k+N-1 is the last stage.
-// Four at a time measured best (6 and 8 run out of SSE registers).
-constexpr std::size_t kFused = 4;
-
-template <std::size_t N, class V, class C>
-inline void fused_stages(std::size_t k, std::size_t K, std::size_t m, C lam, V* a, V* y, V* z, const V* cur,
-                         std::size_t stride, std::size_t g)
-{
-    V zz[N + 1], cc[N];
-#pragma GCC unroll 16
-    for (std::size_t j = 0; j <= N; ++j) zz[j] = z[(k - 1 + j) * stride + g];
-#pragma GCC unroll 16
-    for (std::size_t j = 0; j < N; ++j) cc[j] = cur[(k + j) * stride + g];
-    for (std::size_t i = 0; i < m; ++i) {
-        V x = a[i * stride + g];
-        V acc = y[i * stride + g];
-#pragma GCC unroll 16
-        for (std::size_t j = 0; j < N; ++j) {
-            const V v = zz[j] + lam * (zz[j + 1] - x);
-            zz[j] = x;
-            x = v;
-            acc += cc[j] * v;
-        }
-        zz[N] = x;
-        a[i * stride + g] = x;
-        y[i * stride + g] = acc;
-    }
-#pragma GCC unroll 16
-    for (std::size_t j = 0; j < N; ++j) z[(k - 1 + j) * stride + g] = zz[j];
-    if (k + N - 1 == K - 1) z[(k + N - 1) * stride + g] = zz[N];
-}
-
-// The same N stages with ramping taps, held over the ramp's steps: the chunk is split
-// into segments (seg_end[s] is the sample after segment s) within which every tap is
-// steady, stage j's tap in segment s being tg + df * hold[s] (hold: the samples left in
-// the ramp when that step began; 0 once it has ended). Inside a segment the arithmetic is
-// fused_stages', so a ramping pass costs what a steady one does.
-template <std::size_t N, class V, class C>
-inline void fused_ramp_stages(std::size_t k, std::size_t K, const std::size_t* seg_end, std::size_t segs, C lam, V* a,
-                              V* y, V* z, const V* tg, const V* df, const V* hold, std::size_t stride, std::size_t g)
-{
-    V zz[N + 1], cc[N];
-#pragma GCC unroll 16
-    for (std::size_t j = 0; j <= N; ++j) zz[j] = z[(k - 1 + j) * stride + g];
-    std::size_t i = 0;
-    for (std::size_t s = 0; s < segs; ++s) {
-        const V h = hold[s * stride + g];
-#pragma GCC unroll 16
-        for (std::size_t j = 0; j < N; ++j) cc[j] = tg[(k + j) * stride + g] + df[(k + j) * stride + g] * h;
-        for (const std::size_t e = seg_end[s]; i < e; ++i) {
-            V x = a[i * stride + g];
-            V acc = y[i * stride + g];
-#pragma GCC unroll 16
-            for (std::size_t j = 0; j < N; ++j) {
-                const V v = zz[j] + lam * (zz[j + 1] - x);
-                zz[j] = x;
-                x = v;
-                acc += cc[j] * v;
-            }
-            zz[N] = x;
-            a[i * stride + g] = x;
-            y[i * stride + g] = acc;
-        }
-    }
-#pragma GCC unroll 16
-    for (std::size_t j = 0; j < N; ++j) z[(k - 1 + j) * stride + g] = zz[j];
-    if (k + N - 1 == K - 1) z[(k + N - 1) * stride + g] = zz[N];
-}
-
 // The ramp's segments in a chunk of m samples starting `phase` samples into a step:
 // seg_start[s] / seg_end[s]; a segment ends where a step does. Returns the count.
 inline std::size_t ramp_segments(std::size_t phase, std::size_t m, std::size_t* seg_start, std::size_t* seg_end)
@@ -123,24 +53,6 @@ inline std::size_t ramp_segments(std::size_t phase, std::size_t m, std::size_t* 
         seg_end[s] = i;
     }
     return s;
-}
-
-// Stages 1 .. K-1 of the chain, four at a time and the rest one by one, steady or ramping.
-template <class V, class C>
-inline void run_stages(std::size_t K, std::size_t m, C lam, V* a, V* y, V* z, const V* cur, const V* tg, const V* df,
-                       const V* hold, const std::size_t* seg_end, std::size_t segs, bool ramp, std::size_t stride,
-                       std::size_t g)
-{
-    std::size_t k = 1;
-    for (; k + kFused - 1 < K; k += kFused) {
-        if (ramp) fused_ramp_stages<kFused, V, C>(k, K, seg_end, segs, lam, a, y, z, tg, df, hold, stride, g);
-        else fused_stages<kFused, V, C>(k, K, m, lam, a, y, z, cur, stride, g);
-    }
-    for (; k < K; ++k) {
-        if (ramp) fused_ramp_stages<1, V, C>(k, K, seg_end, segs, lam, a, y, z, tg, df, hold, stride, g);
-        else fused_stages<1, V, C>(k, K, m, lam, a, y, z, cur, stride, g);
-    }
-    if (K == 1) z[g] = a[(m - 1) * stride + g];
 }
 
 // The most segments a chunk of `chunk` samples splits into (a partial step at each end).
@@ -227,7 +139,7 @@ std::size_t WarpedFir::process(const float* in, float* out, std::size_t n) noexc
         } else {
             for (std::size_t i = 0; i < m; ++i) y[i] = cur_[0] * a[i];
         }
-        run_stages<float, float>(K, m, lam, a, y, z, cur_.data(), tgf_.data(), step_.data(), holds, seg_end, segs, ramp,
+        detail::run_stages<float, float>(K, m, lam, a, y, z, cur_.data(), tgf_.data(), step_.data(), holds, seg_end, segs, ramp,
                                  1, 0);
         std::memcpy(out, y, m * sizeof(float));
         if (ramp) {
@@ -263,6 +175,8 @@ struct WarpedFirBank::Impl {
     std::vector<v4sf> left;               // [g]: each channel's samples left in its ramp
     std::vector<v4sf> hold;               // [g]: the samples left when the current step began
     std::size_t phase = 0;                // samples into the current step (all channels)
+    std::unique_ptr<bool[]> ramping;      // [g]: this chunk, the group ramps
+    bool wide = false;                    // two groups per AVX vector
 };
 
 WarpedFirBank::WarpedFirBank(int channels, std::size_t max_taps, double lambda, std::size_t ramp_samples)
@@ -287,6 +201,8 @@ WarpedFirBank::WarpedFirBank(int channels, std::size_t max_taps, double lambda, 
     d.holds.assign(max_segments(kBankChunk) * static_cast<std::size_t>(d.groups), zero);
     d.left.assign(static_cast<std::size_t>(d.groups), zero);
     d.hold.assign(static_cast<std::size_t>(d.groups), zero);
+    d.ramping = std::make_unique<bool[]>(static_cast<std::size_t>(d.groups));
+    d.wide = detail::avx_available();
 }
 
 WarpedFirBank::~WarpedFirBank() { delete impl_; }
@@ -351,6 +267,7 @@ std::size_t WarpedFirBank::process(const float* const* in, float* const* out, st
     v4sf* y = d.y.data();
     v4sf* z = d.z.data();
     v4sf* holds = d.holds.data();
+    bool* ramp = d.ramping.get();
     std::size_t seg_start[max_segments(kBankChunk)], seg_end[max_segments(kBankChunk)];
     while (done < n) {
         const std::size_t m = std::min(n - done, kBankChunk);
@@ -366,30 +283,52 @@ std::size_t WarpedFirBank::process(const float* const* in, float* const* out, st
                 a[i * G + c / 4][c % 4] = x;
             }
         const std::size_t segs = ramp_segments(d.phase, m, seg_start, seg_end);
+        // Each group's held ramp positions (0 on a group that is not ramping) and the
+        // first tap's share of the output.
         for (std::size_t g = 0; g < G; ++g) {
             const v4sf L = d.left[g], Hd = d.hold[g];
-            const bool ramp = L[0] > 0 || L[1] > 0 || L[2] > 0 || L[3] > 0 || Hd[0] > 0 || Hd[1] > 0 || Hd[2] > 0 ||
-                              Hd[3] > 0;
-            if (ramp) {
+            ramp[g] = L[0] > 0 || L[1] > 0 || L[2] > 0 || L[3] > 0 || Hd[0] > 0 || Hd[1] > 0 || Hd[2] > 0 || Hd[3] > 0;
+            for (std::size_t s = 0; s < segs; ++s) {
+                const v4sf p = L - static_cast<float>(seg_start[s]);
+                holds[s * G + g] = s == 0 && d.phase != 0 ? Hd : (p > zero ? p : zero);
+            }
+            if (ramp[g]) {
                 for (std::size_t s = 0; s < segs; ++s) {
-                    const v4sf p = L - static_cast<float>(seg_start[s]);
-                    const v4sf h = s == 0 && d.phase != 0 ? Hd : (p > zero ? p : zero);
-                    holds[s * G + g] = h;
-                    const v4sf c0 = d.target[g] + d.step[g] * h;
+                    const v4sf c0 = d.target[g] + d.step[g] * holds[s * G + g];
                     for (std::size_t i = seg_start[s]; i < seg_end[s]; ++i) y[i * G + g] = c0 * a[i * G + g];
                 }
             } else {
                 for (std::size_t i = 0; i < m; ++i) y[i * G + g] = d.cur[g] * a[i * G + g];
             }
-            run_stages<v4sf, v4sf>(K, m, lamv, a, y, z, d.cur.data(), d.target.data(), d.step.data(), holds, seg_end,
-                                   segs, ramp, G, g);
-            if (ramp) {
-                const v4sf next = L - static_cast<float>(m);
-                d.left[g] = next > zero ? next : zero;
-                const v4sf h = holds[(segs - 1) * G + g];
-                d.hold[g] = h;
-                for (std::size_t k = 0; k < K; ++k) d.cur[k * G + g] = d.target[k * G + g] + d.step[k * G + g] * h;
+        }
+        // The chain, two groups per AVX vector where the processor has it. A group that
+        // is not ramping beside one that is runs the ramping pass with its taps held at
+        // their targets (its positions are 0): the same taps, the same samples.
+        float* af = reinterpret_cast<float*>(a);
+        float* yf = reinterpret_cast<float*>(y);
+        float* zf = reinterpret_cast<float*>(z);
+        const float* cf = reinterpret_cast<const float*>(d.cur.data());
+        const float* tf = reinterpret_cast<const float*>(d.target.data());
+        const float* sf = reinterpret_cast<const float*>(d.step.data());
+        const float* hf = reinterpret_cast<const float*>(holds);
+        for (std::size_t g = 0; g < G;) {
+            if (d.wide && g + 1 < G) {
+                detail::stages_avx(K, m, lam, af, yf, zf, cf, tf, sf, hf, seg_end, segs, ramp[g] || ramp[g + 1], 4 * G,
+                                   4 * g);
+                g += 2;
+            } else {
+                detail::run_stages<v4sf, v4sf>(K, m, lamv, af, yf, zf, cf, tf, sf, hf, seg_end, segs, ramp[g], 4 * G,
+                                               4 * g);
+                g += 1;
             }
+        }
+        for (std::size_t g = 0; g < G; ++g) {
+            if (!ramp[g]) continue;
+            const v4sf next = d.left[g] - static_cast<float>(m);
+            d.left[g] = next > zero ? next : zero;
+            const v4sf h = holds[(segs - 1) * G + g];
+            d.hold[g] = h;
+            for (std::size_t k = 0; k < K; ++k) d.cur[k * G + g] = d.target[k * G + g] + d.step[k * G + g] * h;
         }
         for (std::size_t c = 0; c < C; ++c)
             for (std::size_t i = 0; i < m; ++i) out[c][done + i] = y[i * G + c / 4][c % 4];
