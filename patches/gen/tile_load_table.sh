@@ -2,12 +2,11 @@
 # Writes patches/tables/tile-loads.csv (and its copy help/tile-loads.csv for [niw/fbeq~]'s
 # help patch): the load table of the simulated tile (`niw sim tile`) for [niw/fbeq~ 64 band
 # 1]: every 50 N from 0 to 1500 N, the subband gains `niw eq design` fits with that bank
-# fixed (64 bands, the warp [niw/fbeq~]'s `band` gives at 48 kHz, fbe-lowdelay), in dB.
-# The rows are fitted up to 1 kHz, beyond the 800 Hz band, so that their edge (gains held
-# above the fitted band) lies outside the band while the modes move; 50 N apart the
-# modes move by under 2% from row to row and a load between rows is as flat as the rows
-# (docs/eq.md has the figures for 500, 250, 100 and 50 N). A real floor would use its
-# tiles' measured responses instead (niw eq design --ir MEASURED.wav --gains ...).
+# fixed (--bands 64 --warp band, fbe-lowdelay), in dB. 50 N apart the modes move by under
+# 2% from row to row and every load between rows is within 0.01 dB of the rows beside it
+# (docs/eq.md has the figures for rows 500, 250, 100 and 50 N apart, and for rows fitted
+# beyond the band, which only sparser tables need). A real floor would use its tiles'
+# measured responses instead (niw eq design --ir MEASURED.wav --gains ...).
 # Run from the top after `make`:   patches/gen/tile_load_table.sh
 set -eu
 top=$(cd "$(dirname "$0")/../.." && pwd)
@@ -15,19 +14,16 @@ niw=$top/build/bin/niw
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 out=$top/patches/tables/tile-loads.csv
-# [niw/fbeq~]'s `band` warp at 48 kHz (800 Hz at 0.8 of the warped axis), given as a
-# number: `--warp band` would follow the 1 kHz fitting band instead.
-band_warp=0.96651357804963944
 {
   echo "# The simulated tile's load table for [niw/fbeq~ 64 band 1] at 48 kHz: subband gains in dB"
   echo "# (band 0 at DC) that niw eq design fits at each load. Written by patches/gen/tile_load_table.sh."
-  echo "# Rows every 50 N, fitted over 20-1000 Hz; loads between rows are blended (docs/eq.md)."
+  echo "# Rows every 50 N; loads between rows are blended (docs/eq.md)."
   printf 'load_n'
   for i in $(seq 0 63); do printf ',db_%d' "$i"; done
   echo
   for load in $(seq 0 50 1500); do
     "$niw" sim tile --load "$load" -o "$tmp/ir.wav"
-    "$niw" eq design --ir "$tmp/ir.wav" --bands 64 --warp "$band_warp" --band 20,1000 --gains "$tmp/g.csv" -o "$tmp/f.wav" >/dev/null
+    "$niw" eq design --ir "$tmp/ir.wav" --bands 64 --warp band --gains "$tmp/g.csv" -o "$tmp/f.wav" >/dev/null
     /usr/bin/python3 -c '
 import math, sys
 rows = open(sys.argv[1]).read().split("\n")[1:]

@@ -162,21 +162,21 @@ TEST(EqFamily, LoadsBetweenSparseRowsAreAsFlatAsTheRows)
     EXPECT_LT(wide.between, wide.per_band - 0.3);
 }
 
-// The shipped table's spacing (patches/gen/tile_load_table.sh: rows every 50 N, fitted to
-// 1 kHz) over 0-300 N, where a load moves the modes fastest, on the simulated tile and on
+// The shipped table's spacing (patches/gen/tile_load_table.sh: rows every 50 N, fitted
+// over the band) over 0-300 N, where a load moves the modes fastest, on the simulated tile and on
 // family tiles 107-110 with the bank niw eq design chooses for each, held out (nothing in
 // the table's method was looked at on them):
 // every load between rows within the target wherever the rows are, and within 0.1 dB of
 // the worse of the two rows beside it.
 TEST(EqFamily, LoadsBetweenTheShippedRowsAreAsFlatAsTheRowsOnHeldOutTiles)
 {
-    const BetweenRows sim = between_rows(niw::sim::TileParams{}, 50.0, 300.0, 1000.0, "sim tile");
+    const BetweenRows sim = between_rows(niw::sim::TileParams{}, 50.0, 300.0, 800.0, "sim tile");
     EXPECT_LE(sim.between, 1.5);
     EXPECT_LE(sim.margin, 0.1);
     for (std::uint64_t seed = 107; seed <= 110; ++seed) {
         char what[32];
         std::snprintf(what, sizeof what, "family %llu", static_cast<unsigned long long>(seed));
-        const BetweenRows r = between_rows(niw::sim::family_tile(seed), 50.0, 300.0, 1000.0, what, true);
+        const BetweenRows r = between_rows(niw::sim::family_tile(seed), 50.0, 300.0, 800.0, what, true);
         EXPECT_LE(r.margin, 0.1) << what;
         if (r.rows <= 1.4) {
             EXPECT_LE(r.between, 1.5) << what;
