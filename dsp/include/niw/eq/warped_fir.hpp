@@ -92,7 +92,9 @@ inline constexpr std::size_t kWarpedFirChunk = 128;
 // a ramping pass costs what a steady one does; the steps fall on multiples of it counted
 // from the filter's first sample (in Pd every block starts one, so a bank channel and a
 // single filter step together). A 20 ms ramp at 48 kHz has 120 steps, each a 120th of
-// the change: the jumps stay within the signal's own sample-to-sample steps.
+// the change: the jumps stay within the signal's own sample-to-sample steps (16-sample
+// steps measured 1.06 times the steady filters' largest step, over the click test's
+// bound of 1.05 in tests/unit/test_eq_filterbank.cpp).
 inline constexpr std::size_t kRampStepSamples = 8;
 
 }  // namespace niw::eq
