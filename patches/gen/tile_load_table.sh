@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Writes patches/tables/tile-loads.csv (and its copy help/tile-loads.csv for [niw/fbeq~]'s
 # help patch): the load table of the simulated tile (`niw sim tile`) for [niw/fbeq~ 64 band
-# 1]: every 250 N from 0 to 1500 N, the subband gains `niw eq design` fits with that bank
-# fixed (--bands 64 --warp band, fbe-lowdelay), in dB. A load between rows morphs the two
-# rows' curves (niw/eq/adaptive.hpp), which follows the modes as they move (docs/eq.md). A real floor would use its tiles'
+# 1]: every 50 N from 0 to 1500 N, the subband gains `niw eq design` fits with that bank
+# fixed (--bands 64 --warp band, fbe-lowdelay), in dB. 50 N apart the modes move by under
+# 2% from row to row and every load between rows is within 0.01 dB of the rows beside it
+# (docs/eq.md has the figures for rows 500, 250, 100 and 50 N apart, and for rows fitted
+# beyond the band, which only sparser tables need). A real floor would use its tiles'
 # measured responses instead (niw eq design --ir MEASURED.wav --gains ...).
 # Run from the top after `make`:   patches/gen/tile_load_table.sh
 set -eu
@@ -15,11 +17,11 @@ out=$top/patches/tables/tile-loads.csv
 {
   echo "# The simulated tile's load table for [niw/fbeq~ 64 band 1] at 48 kHz: subband gains in dB"
   echo "# (band 0 at DC) that niw eq design fits at each load. Written by patches/gen/tile_load_table.sh."
-  echo "# Loads between rows: the rows' curves aligned and morphed (docs/eq.md)."
+  echo "# Rows every 50 N; loads between rows are blended (docs/eq.md)."
   printf 'load_n'
   for i in $(seq 0 63); do printf ',db_%d' "$i"; done
   echo
-  for load in 0 250 500 750 1000 1250 1500; do
+  for load in $(seq 0 50 1500); do
     "$niw" sim tile --load "$load" -o "$tmp/ir.wav"
     "$niw" eq design --ir "$tmp/ir.wav" --bands 64 --warp band --gains "$tmp/g.csv" -o "$tmp/f.wav" >/dev/null
     /usr/bin/python3 -c '
