@@ -102,6 +102,8 @@ ALLOC_PD := $(BUILD)/tests/pd/alloccount.so
 # The unit tests run once, under ASan + UBSan (the core at -O1; the -O2 core that users get
 # is what every Pd and end-to-end test runs). `make unit-fast` builds them against the -O2
 # core as well (build/tests/unit_tests), for a quicker run while working.
+# (defined before the rule that lists it: make expands a rule's prerequisites as it reads it)
+TRLOC_SAN := $(BUILD)/tests/pd-tsan/niw/trloc~.pd_linux $(BUILD)/tests/pd-asan/niw/trloc~.pd_linux
 unit-tests: $(BUILD)/tests/unit_tests_asan $(BUILD)/tests/rt_tsan $(ALLOC_SO) $(ALLOC_PD) $(TRLOC_SAN)
 unit-fast: $(BUILD)/tests/unit_tests
 
@@ -132,7 +134,6 @@ $(BUILD)/tests/rt_tsan: tests/unit/test_rt_handover.cpp tests/support/alloc_coun
 # checker), for tests/e2e/trloc_sanitizers.sh: the library hand-over between its worker,
 # perform and the scheduler, in the real pd (the runtime preloaded). The core stays the
 # -O2 one: what is checked is the object's own threads and hand-over.
-TRLOC_SAN := $(BUILD)/tests/pd-tsan/niw/trloc~.pd_linux $(BUILD)/tests/pd-asan/niw/trloc~.pd_linux
 TRLOC_SAN_DEPS := externals/trloc~.cpp externals/niw_pd.hpp $(CORE_LIB) $(wildcard dsp/include/niw/util/rt/*.hpp)
 $(BUILD)/tests/pd-tsan/niw/trloc~.pd_linux: $(TRLOC_SAN_DEPS)
 	@mkdir -p $(@D)
