@@ -59,6 +59,16 @@ double median_of(std::vector<double> v)
     return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
 }
 
+// The q-quantile (0 to 1), linear between order statistics.
+double quantile_of(std::vector<double> v, double q)
+{
+    if (v.empty()) return 0.0;
+    std::sort(v.begin(), v.end());
+    const double at = std::clamp(q, 0.0, 1.0) * static_cast<double>(v.size() - 1);
+    const std::size_t i = static_cast<std::size_t>(at);
+    return i + 1 < v.size() ? v[i] + (at - static_cast<double>(i)) * (v[i + 1] - v[i]) : v[i];
+}
+
 struct Scorer {
     const FootprintLibrary& lib;
     const CalibrationConfig& cfg;
@@ -245,6 +255,7 @@ struct Scorer {
         if (f.queries) {
             f.tile /= f.queries, f.line /= f.queries, f.within_one /= f.queries, f.objective /= f.queries;
             f.median_best = median_of(bests);
+            f.low_best = quantile_of(bests, cfg.outside_quantile);
             f.median_error_m = median_of(errors);
         }
         return f;
@@ -358,7 +369,7 @@ Calibration calibrate(const std::shared_ptr<const FootprintLibrary>& lib, const 
     out.localizer = best.loc;
     out.localizer.max_lag_s = base.max_lag_s;
     if (lib->scattered()) out.localizer.outside_below = 0.0;
-    else if (!fixed.outside) out.localizer.outside_below = std::clamp(c.outside_fraction * best.corners.median_best, 0.0, 1.0);
+    else if (!fixed.outside) out.localizer.outside_below = std::clamp(c.outside_fraction * best.corners.low_best, 0.0, 1.0);
     out.corners = best.corners;
     out.takes = best.takes;
     out.calibrated = best.cut;

@@ -198,6 +198,8 @@ Localizer::Localizer(std::shared_ptr<const FootprintLibrary> lib, const Localize
         for (int r = 0; r < lines; ++r)
             for (int q = 0; q < cols; ++q)
                 if (r == 0 || r == lines - 1 || q == 0 || q == cols - 1) edge_tiles_.push_back(r * cols + q);
+        is_edge_.assign(tiles_.size(), 0);
+        for (int t : edge_tiles_) is_edge_[static_cast<std::size_t>(t)] = 1;
     }
     for (int r = 0; r < lines; ++r)
         for (int q = 0; q < cols; ++q) {
@@ -445,24 +447,30 @@ StepEstimate Localizer::estimate(Estimator e)
     r.score = tiles_[best];
     r.confidence = r.score > 0.0 ? std::clamp(1.0 - second / r.score, 0.0, 1.0) : 0.0;
     if (ob_.inv && r.score < cfg_.outside_below && !edge_tiles_.empty()) {
-        // Outside: the edge tile best by main + weight x outside-band score.
+        // Perhaps outside: the edge tile best by main + weight x outside-band score, unless
+        // (outside_needs_edge) an interior tile is best of all by that sum.
         outside_scores();
-        std::size_t edge = static_cast<std::size_t>(edge_tiles_[0]);
-        double edge_v = -1e300;
-        for (int t : edge_tiles_) {
-            const int* k = &tile_corners_[4 * static_cast<std::size_t>(t)];
+        std::size_t edge = static_cast<std::size_t>(edge_tiles_[0]), any = edge;
+        double edge_v = -1e300, any_v = -1e300;
+        for (std::size_t t = 0; t < tiles_.size(); ++t) {
+            const bool on_edge = is_edge_[t] != 0;
+            if (!on_edge && !cfg_.outside_needs_edge) continue;
+            const int* k = &tile_corners_[4 * t];
             for (std::size_t s = 0; s < ch; ++s)
                 for (std::size_t j = 0; j < 4; ++j) gather_[4 * s + j] = out_scores_[s * nc + static_cast<std::size_t>(k[j])];
-            const double v = tiles_[static_cast<std::size_t>(t)] + cfg_.outside_weight * tile_score(e, gather_, ch);
-            if (v > edge_v) edge_v = v, edge = static_cast<std::size_t>(t);
+            const double v = tiles_[t] + cfg_.outside_weight * tile_score(e, gather_, ch);
+            if (on_edge && v > edge_v) edge_v = v, edge = t;
+            if (v > any_v) any_v = v, any = t;
         }
-        r.row = static_cast<int>(edge) / cols;
-        r.col = static_cast<int>(edge) % cols;
-        r.line = r.row + 1;
-        r.level = warning_level(cfg_, r.line);
-        r.score = tiles_[edge];
-        r.outside = true;
-        best = edge;
+        if (!cfg_.outside_needs_edge || is_edge_[any]) {
+            r.row = static_cast<int>(edge) / cols;
+            r.col = static_cast<int>(edge) % cols;
+            r.line = r.row + 1;
+            r.level = warning_level(cfg_, r.line);
+            r.score = tiles_[edge];
+            r.outside = true;
+            best = edge;
+        }
     }
     tile_position(best, r);
     return r;

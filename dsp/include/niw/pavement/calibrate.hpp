@@ -35,10 +35,15 @@ struct CalibrationConfig {
     std::vector<double> window_scale = {0.5, 1.0};
     double max_window_s = 0.6;  // longer windows would carry the next step (~0.57 s at 105/min)
     std::vector<double> whiten_hz = {0.0, 20.0, 60.0};
-    // The outside threshold: this fraction of the median best-tile score of the left-out
-    // corners (a left-out corner is 0.5-0.6 m from the nearest remaining footprint, like a
-    // step that far outside; a step inside is at most half a tile diagonal from a corner).
+    // The outside threshold: this fraction of the outside_quantile of the left-out corners'
+    // best-tile scores (a left-out corner is 0.5-0.6 m from the nearest remaining
+    // footprint, like a step that far outside; a step inside is at most half a tile
+    // diagonal from a corner, so it should score above nearly all of them). The median
+    // (0.5) sent 10-15% of the inside steps of the development plates to the edge; 0.1
+    // keeps them, and with the localizer's outside_needs_edge the steps beyond and behind
+    // the area still reach their edge line as often (development slabs, seeds 1-3).
     double outside_fraction = 1.0;
+    double outside_quantile = 0.5;
     // The objective per left-out tap: its tile right 1, its line right 1, within one line
     // 0.5, plus margin_weight x the margin (best right tile - best wrong tile) / best ...
     double margin_weight = 0.25;
@@ -73,6 +78,7 @@ struct CalibrationFigures {
     double tile = 0.0, line = 0.0, within_one = 0.0;  // fractions
     double objective = 0.0;
     double median_best = 0.0;          // median best-tile score
+    double low_best = 0.0;             // its outside_quantile
     double median_error_m = 0.0;       // median error of the interpolated position
 };
 

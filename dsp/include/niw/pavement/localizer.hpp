@@ -11,10 +11,12 @@
 // land on the nearest edge tile (seed 6.2): correlation falls off smoothly with distance,
 // but in the main band it is down to its floor (~0.4) 0.8 m from a corner, so a step
 // farther outside scores low everywhere and its best tile is a toss-up. Such a step (best
-// tile below `outside_below`) is taken to be outside: it goes to the edge tile (line 1,
-// the last line, the first or last column) that scores best in the main band plus a low
-// band (10-40 Hz by default), whose bending waves (4-6 m) stay correlated well beyond
-// the area's corners, so that the edge nearest the step still scores highest there.
+// tile below `outside_below`) may be outside: it goes to the edge tile (line 1, the last
+// line, the first or last column) that scores best in the main band plus a low band
+// (10-40 Hz by default), whose bending waves (4-6 m) stay correlated well beyond the
+// area's corners, so that the edge nearest the step still scores highest there. Unless
+// the best tile of all by that sum is an interior one: then the step is a weak one
+// inside (a soft shoe between corners) and keeps its main-band tile.
 //
 // The four estimators of seed 6.3 (the sensors are always combined with the median):
 //   median-of-corner-means    median over sensors of the mean over the tile's corners
@@ -91,6 +93,12 @@ struct LocalizerConfig {
     double outside_band_lo_hz = 10.0;
     double outside_band_hi_hz = 40.0;
     double outside_weight = 1.0;
+    // A low-scoring step is sent to the edge only if the best tile of all by main +
+    // outside_weight x outside band is an edge tile (off: every step below outside_below).
+    // On the development slabs (seeds 1-3) a third to a half of the inside steps on the
+    // plates scored below the calibrated threshold; this keeps most of them inside (line
+    // exact 89.4 -> 91.1%) and every outside step on its edge line as before.
+    bool outside_needs_edge = true;
     // The step's position within its tile (or among scattered points): the peak of a
     // paraboloid fitted to the corners' scores around the best tile (its 4 x 4 corners),
     // kept inside the tile; among points, the score-weighted mean of the best three. Off:
@@ -215,6 +223,7 @@ private:
     OutsideBand ob_;
     std::vector<double> out_scores_;  // [sensor][corner]
     std::vector<int> edge_tiles_;
+    std::vector<char> is_edge_;  // [tile]
     double outside_peak(int channel, int footprint);
     void outside_scores();    // out_scores_ for the last correlate(), once
     bool out_fresh_ = false;
