@@ -253,3 +253,64 @@ TEST(PavementSim, AWalkMeetsTheTargetsInsideAndOutsideTheArea)
     std::printf("walk seed 2: inside %d (line %d, within one %d, tile %d), outside %d (nearest edge line %d; %d without the outside band)\n",
                 inside, line, within, tile, outside, edge, edge_plain);
 }
+
+TEST(PavementSim, AWeakStepInsideKeepsItsTileUnlessAnEdgeTileIsBestWithTheLowBand)
+{
+    // The outside rule's guard (LocalizerConfig::outside_needs_edge): with the threshold at
+    // 1, every step counts as weak; soft steps at interior tiles' centres must keep the
+    // main band's tile (not be sent to the edge), steps 0.5-1 m beyond the boundary must
+    // still be outside on line 1. Without the guard the interior steps all go to the edge.
+    const auto sensors = seed_sensors(kArea);
+    const PavementSlab slab({}, sensors, kRate);
+    std::vector<niw::pavement::FootprintRecording> taps;
+    std::uint64_t stream = 1;
+    for (const Tap& t : corner_taps(kArea, {}, 1)) {
+        niw::pavement::FootprintRecording r;
+        r.file = "corner";
+        r.row = t.row, r.col = t.col;
+        r.x_m = kArea.corner(t.row, t.col).x_m, r.y_m = kArea.corner(t.row, t.col).y_m;
+        r.samples = render(slab, std::span<const Strike>(&t.strike, 1), 1.0, {}, 1, stream++);
+        taps.push_back(std::move(r));
+    }
+    const auto lib = niw::pavement::FootprintLibrary::from_recordings(kRate, 8, std::move(taps));
+    niw::pavement::LocalizerConfig weak, unguarded, plain;
+    weak.outside_below = unguarded.outside_below = 1.0;
+    unguarded.outside_needs_edge = false;
+    plain.outside_below = 0.0;
+    niw::pavement::Localizer loc(lib, weak), loc_unguarded(lib, unguarded), loc_plain(lib, plain);
+    const auto window = [&](double x, double y, std::uint64_t seed) {
+        Strike s = tap_at(x, y, 0.3);
+        s.pulse = nominal_pulse(Shoe::soft);
+        const std::vector<float> rec = render(slab, std::span<const Strike>(&s, 1), 1.2, {}, seed, 0);
+        niw::pavement::StepDetector det(8, kRate, lib->config().detector);
+        det.process_interleaved(rec);
+        det.finish();
+        const niw::pavement::StepWindow* w = det.front();
+        return w ? std::vector<float>(w->samples.begin(), w->samples.end()) : std::vector<float>{};
+    };
+    int kept = 0, interior = 0;
+    for (int row = 1; row + 1 < kArea.lines; ++row)
+        for (int col = 1; col + 1 < kArea.cols; ++col) {
+            const Point2 a = kArea.corner(row, col), b = kArea.corner(row + 1, col + 1);
+            const std::vector<float> w = window(0.5 * (a.x_m + b.x_m) + 0.05, 0.5 * (a.y_m + b.y_m) - 0.04, 10 + row * 10 + col);
+            ASSERT_FALSE(w.empty());
+            ++interior;
+            const niw::pavement::StepEstimate e = loc.localise(w), u = loc_unguarded.localise(w), p = loc_plain.localise(w);
+            EXPECT_TRUE(u.outside);
+            EXPECT_TRUE(u.row == 0 || u.row == kArea.lines - 1 || u.col == 0 || u.col == kArea.cols - 1);
+            if (!e.outside) {
+                ++kept;
+                EXPECT_EQ(e.row, p.row);
+                EXPECT_EQ(e.col, p.col);
+            }
+        }
+    ASSERT_GE(interior, 6);
+    EXPECT_GE(kept, interior - 1) << kept << " of " << interior << " interior steps kept inside";
+    for (const Point2& p : {Point2{0.4, -0.5}, Point2{1.3, -0.7}, Point2{2.1, -1.0}, Point2{1.6, -0.55}}) {
+        const std::vector<float> w = window(p.x_m, p.y_m, 40);
+        ASSERT_FALSE(w.empty());
+        const niw::pavement::StepEstimate e = loc.localise(w);
+        EXPECT_TRUE(e.outside) << "step at " << p.x_m << ", " << p.y_m;
+        EXPECT_EQ(e.row, 0) << "step at " << p.x_m << ", " << p.y_m;
+    }
+}
