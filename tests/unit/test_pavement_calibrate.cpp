@@ -120,6 +120,45 @@ TEST(PavementCalibrate, ALibraryCalibratesItselfByLeavingCornersOut)
     EXPECT_EQ(kept.localizer.outside_below, 0.5);
 }
 
+TEST(PavementCalibrate, ASensorThatTellsNothingIsWeighedDown)
+{
+    // Sensor 4 made useless: every tap's channel 4 is corner 0's, so it correlates alike
+    // with every footprint. The calibration weighs each sensor by the share of left-out
+    // corners it alone puts on a tile with the corner: that one must count far less.
+    std::vector<pv::FootprintRecording> taps;
+    std::uint64_t stream = 1;
+    for (const Tap& t : corner_taps(kArea, {}, 1)) {
+        pv::FootprintRecording r;
+        r.file = "corner";
+        r.row = t.row, r.col = t.col;
+        r.x_m = kArea.corner(t.row, t.col).x_m, r.y_m = kArea.corner(t.row, t.col).y_m;
+        r.samples = render(slab(), std::span<const Strike>(&t.strike, 1), 1.0, {}, 1, stream++);
+        taps.push_back(std::move(r));
+    }
+    for (std::size_t k = 1; k < taps.size(); ++k)
+        for (std::size_t f = 0; f * 8 < taps[k].samples.size(); ++f) taps[k].samples[f * 8 + 4] = taps[0].samples[f * 8 + 4];
+    const auto lib = pv::FootprintLibrary::from_recordings(kRate, 8, std::move(taps));
+    const pv::Calibration cal = pv::calibrate(lib, {}, {}, small_search());
+    ASSERT_EQ(cal.localizer.sensor_weight.size(), 8u);
+    double others = 1.0;
+    for (int k = 0; k < 8; ++k)
+        if (k != 4) others = std::min(others, cal.localizer.sensor_weight[static_cast<std::size_t>(k)]);
+    // Chance: a tile picked blindly has the left-out corner about 1 time in 6 (ties here
+    // fall on a tile near corner 0, a little more often).
+    EXPECT_LT(cal.localizer.sensor_weight[4], 0.3);
+    EXPECT_GT(others, 0.6);
+    EXPECT_NE(cal.summary().find("sensors weighted"), std::string::npos);
+    // Off, or weights given and fixed: the sensors' median, or the weights as given.
+    pv::CalibrationConfig off = small_search();
+    off.weigh_sensors = false;
+    EXPECT_TRUE(pv::calibrate(lib, {}, {}, off).localizer.sensor_weight.empty());
+    pv::LocalizerConfig mine;
+    mine.sensor_weight = {1, 1, 1, 1, 0, 1, 1, 1};
+    pv::CalibrationFixed fixed;
+    fixed.sensor_weight = true;
+    EXPECT_EQ(pv::calibrate(lib, mine, fixed, small_search()).localizer.sensor_weight, mine.sensor_weight);
+}
+
 TEST(PavementCalibrate, InterpolatedPositionsBeatTheTileCentre)
 {
     const auto lib = grid_library();

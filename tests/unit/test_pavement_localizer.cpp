@@ -208,6 +208,18 @@ TEST(PavementLocalizer, TheFourEstimatorsByHand)
     // Two sensors: a median of two is their mean.
     std::vector<double> two = {1, 2, 3, 4, 3, 6, 9, 12};
     EXPECT_DOUBLE_EQ(tile_score(Estimator::median_of_corner_means, two, 2), 5.0);
+    // Weighted sensors (1, 1, 2): their weighted mean takes the median's place.
+    const std::vector<double> w = {1, 1, 2};
+    auto weighted = [&](Estimator e) {
+        std::vector<double> v = s;
+        return tile_score(e, v, 3, w);
+    };
+    EXPECT_DOUBLE_EQ(weighted(Estimator::median_of_corner_means), 3.9375);    // (4 + 5.75 + 2 x 3) / 4
+    EXPECT_DOUBLE_EQ(weighted(Estimator::median_of_corner_medians), 2.75);    // (2.5 + 5.5 + 2 x 1.5) / 4
+    EXPECT_DOUBLE_EQ(weighted(Estimator::mean_of_sensor_medians), 3.9375);    // mean(1.25, 2.25, 3.25, 9)
+    EXPECT_DOUBLE_EQ(weighted(Estimator::median_of_sensor_medians), 2.75);    // median(1.25, 2.25, 3.25, 9)
+    std::vector<double> v = s;
+    EXPECT_DOUBLE_EQ(tile_score(Estimator::median_of_corner_means, v, 3, std::vector<double>{0, 1, 0}), 5.75);  // sensor 1 alone
     EXPECT_EQ(parse_estimator("median-of-means"), Estimator::median_of_corner_means);
     EXPECT_EQ(parse_estimator("mean-of-medians"), Estimator::mean_of_sensor_medians);
     for (Estimator e : kEstimators) EXPECT_EQ(parse_estimator(estimator_name(e)), e);

@@ -72,6 +72,7 @@ double quantile_of(std::vector<double> v, double q)
 struct Scorer {
     const FootprintLibrary& lib;
     const CalibrationConfig& cfg;
+    std::vector<double> weights = {};  // the sensors' (empty: their median)
 
     // Locates footprint i with `leave` (a point's takes, or just i) left out.
     struct One {
@@ -143,7 +144,7 @@ struct Scorer {
                     }
                 }
                 for (int j = 0; j < 4; ++j) has = has || k[j] == q;
-                const double v = tile_score(e, g, ch);
+                const double v = tile_score(e, g, ch, weights);
                 if (v > best) best = v, best_row = tr, best_col = tc, best_has = has;
                 (has ? right : wrong) = std::max(has ? right : wrong, v);
             }
@@ -237,6 +238,49 @@ struct Scorer {
         return r;
     }
 
+    // Each sensor's own reliability: the share of left-out corners (all their takes) that
+    // it alone, by the mean over each tile's corners, puts on a tile with the corner.
+    std::vector<double> sensor_hits(const Correlations& c) const
+    {
+        const int nc = lib.corners();
+        const std::size_t ch = c.ch;
+        std::vector<double> hits(ch, 0.0), s(static_cast<std::size_t>(nc));
+        int queries = 0;
+        for (std::size_t i = 0; i < c.n; ++i) {
+            const int q = lib.footprints()[i].point;
+            ++queries;
+            for (std::size_t m = 0; m < ch; ++m) {
+                for (int k = 0; k < nc; ++k) {
+                    double sum = 0.0;
+                    int used = 0;
+                    if (k != q)
+                        for (int t : lib.takes(k)) sum += c.at(i, static_cast<std::size_t>(t), m), ++used;
+                    s[static_cast<std::size_t>(k)] = used ? sum / used : std::nan("");
+                }
+                double best = -1e300;
+                bool best_has = false;
+                for (int tr = 0; tr < lib.lines(); ++tr)
+                    for (int tc = 0; tc < lib.tile_cols(); ++tc) {
+                        const int k[4] = {lib.corner_index(tr, tc), lib.corner_index(tr, tc + 1), lib.corner_index(tr + 1, tc),
+                                          lib.corner_index(tr + 1, tc + 1)};
+                        double sum = 0.0;
+                        int present = 0;
+                        bool has = false;
+                        for (int j : k) {
+                            has = has || j == q;
+                            const double v = s[static_cast<std::size_t>(j)];
+                            if (!std::isnan(v)) sum += v, ++present;
+                        }
+                        const double v = present ? sum / present : 0.0;  // a missing corner: the others' mean
+                        if (v > best) best = v, best_has = has;
+                    }
+                hits[m] += best_has;
+            }
+        }
+        for (double& h : hits) h /= std::max(queries, 1);
+        return hits;
+    }
+
     CalibrationFigures figures(const Correlations& c, Estimator e, bool whole) const
     {
         CalibrationFigures f;
@@ -313,6 +357,7 @@ Calibration calibrate(const std::shared_ptr<const FootprintLibrary>& lib, const 
     Setting best;
     best.lib = lib->config();
     best.loc = base;
+    if (!fixed.sensor_weight) best.loc.sensor_weight.clear();  // weighed again below, for this library
     best.cut = lib;
     evaluate(best);
     const auto consider = [&](Setting s) {
@@ -364,6 +409,24 @@ Calibration calibrate(const std::shared_ptr<const FootprintLibrary>& lib, const 
         best.loc.whiten_hz != base.whiten_hz)
         bands();
 
+    // The sensors weighed by their own reliability at the chosen setting, and the figures
+    // (and so the outside threshold) again with those weights.
+    if (c.weigh_sensors && !lib->scattered() && !fixed.sensor_weight) {
+        LocalizerConfig lc = best.loc;
+        lc.outside_below = 0.0;
+        lc.max_lag_s = -1.0;
+        lc.sensor_weight.clear();
+        const Correlations corr = correlate_all(best.cut, lc);
+        Scorer weighed{*lib, c, scorer.sensor_hits(corr)};
+        double sum = 0.0;
+        for (double w : weighed.weights) sum += w;
+        if (sum > 0.0) {
+            best.loc.sensor_weight = weighed.weights;
+            best.corners = weighed.figures(corr, best.loc.estimator, true);
+            best.takes = weighed.figures(corr, best.loc.estimator, false);
+        }
+    }
+
     Calibration out;
     out.library = best.lib;
     out.localizer = best.loc;
@@ -397,6 +460,13 @@ std::string Calibration::summary() const
         std::snprintf(buf, sizeof buf, "; each take left out: %s %.1f%%, line %.1f%%", l.scattered() ? "its point" : "tile with its corner",
                       100.0 * takes.tile, 100.0 * takes.line);
         s += buf;
+    }
+    if (!localizer.sensor_weight.empty()) {
+        s += "; sensors weighted";
+        for (std::size_t k = 0; k < localizer.sensor_weight.size(); ++k) {
+            std::snprintf(buf, sizeof buf, "%s%.2f", k ? "/" : " ", localizer.sensor_weight[k]);
+            s += buf;
+        }
     }
     std::snprintf(buf, sizeof buf, " (%d settings, %.1f s)", settings_tried, seconds);
     return s + buf;

@@ -109,6 +109,12 @@ const char* validate(const LocalizerConfig& c, double rate_hz)
         if (c.outside_band_lo_hz >= rate_hz / 2) return "the outside band's low edge must be below half the sample rate";
         if (!(c.outside_weight >= 0.0 && c.outside_weight <= 100.0)) return "the outside band's weight must be 0 to 100";
     }
+    double sw = 0.0;
+    for (double w : c.sensor_weight) {
+        if (!(w >= 0.0 && w <= 1e6)) return "sensor weights must be 0 to 1e6";
+        sw += w;
+    }
+    if (!c.sensor_weight.empty() && !(sw > 0.0)) return "the sensor weights must not all be 0";
     return nullptr;
 }
 
@@ -119,6 +125,9 @@ Localizer::Localizer(std::shared_ptr<const FootprintLibrary> lib, const Localize
     if (const char* why = validate(c, rate)) throw std::invalid_argument(std::string("localizer: ") + why);
     sensors_ = lib_->channels();
     if (sensors_ > kMaxSensors) throw std::invalid_argument("localizer: at most 64 sensors");
+    if (!c.sensor_weight.empty() && c.sensor_weight.size() != static_cast<std::size_t>(sensors_))
+        throw std::invalid_argument("localizer: " + std::to_string(c.sensor_weight.size()) + " sensor weights for " +
+                                    std::to_string(sensors_) + " sensors");
     corners_ = lib_->corners();
     prints_ = static_cast<int>(lib_->footprints().size());
     win_ = static_cast<std::size_t>(lib_->window());
@@ -392,7 +401,20 @@ double Localizer::outside_peak(int channel, int footprint)
     return refined_peak(c, ob_.curve.size(), cfg_.interpolate);
 }
 
-double tile_score(Estimator e, std::span<double> s, std::size_t sensors)
+namespace {
+
+// The sensors' combination: their median, or with weights their weighted mean.
+double over_sensors(double* v, std::size_t n, std::span<const double> w)
+{
+    if (w.size() != n) return median(v, n);
+    double sum = 0.0, sw = 0.0;
+    for (std::size_t i = 0; i < n; ++i) sum += w[i] * v[i], sw += w[i];
+    return sw > 0.0 ? sum / sw : median(v, n);
+}
+
+}  // namespace
+
+double tile_score(Estimator e, std::span<double> s, std::size_t sensors, std::span<const double> weights)
 {
     if (sensors < 1 || sensors > static_cast<std::size_t>(kMaxSensors) || s.size() < 4 * sensors) return 0.0;
     // s[i * 4 + j]: sensor i, corner j. The sensor-outer estimators reduce each sensor's
@@ -405,13 +427,13 @@ double tile_score(Estimator e, std::span<double> s, std::size_t sensors)
             const double* r = &s[4 * i];
             s[i] = e == Estimator::median_of_corner_means ? 0.25 * (r[0] + r[1] + r[2] + r[3]) : median4(r[0], r[1], r[2], r[3]);
         }
-        return median(s.data(), sensors);
+        return over_sensors(s.data(), sensors, weights);
     case Estimator::mean_of_sensor_medians:
     case Estimator::median_of_sensor_medians:
         for (std::size_t j = 0; j < 4; ++j) {
             double col[kMaxSensors];
             for (std::size_t i = 0; i < sensors; ++i) col[i] = s[4 * i + j];
-            c[j] = median(col, sensors);
+            c[j] = over_sensors(col, sensors, weights);
         }
         return e == Estimator::mean_of_sensor_medians ? 0.25 * (c[0] + c[1] + c[2] + c[3]) : median4(c[0], c[1], c[2], c[3]);
     }
@@ -432,7 +454,7 @@ StepEstimate Localizer::estimate(Estimator e)
         const int* k = &tile_corners_[4 * t];
         for (std::size_t s = 0; s < ch; ++s)
             for (std::size_t j = 0; j < 4; ++j) gather_[4 * s + j] = scores_[s * nc + static_cast<std::size_t>(k[j])];
-        tiles_[t] = tile_score(e, gather_, ch);
+        tiles_[t] = tile_score(e, gather_, ch, cfg_.sensor_weight);
         if (tiles_[t] > tiles_[best]) best = t;
     }
     double second = 0.0;
@@ -458,7 +480,7 @@ StepEstimate Localizer::estimate(Estimator e)
             const int* k = &tile_corners_[4 * t];
             for (std::size_t s = 0; s < ch; ++s)
                 for (std::size_t j = 0; j < 4; ++j) gather_[4 * s + j] = out_scores_[s * nc + static_cast<std::size_t>(k[j])];
-            const double v = tiles_[t] + cfg_.outside_weight * tile_score(e, gather_, ch);
+            const double v = tiles_[t] + cfg_.outside_weight * tile_score(e, gather_, ch, cfg_.sensor_weight);
             if (on_edge && v > edge_v) edge_v = v, edge = t;
             if (v > any_v) any_v = v, any = t;
         }

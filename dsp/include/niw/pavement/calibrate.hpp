@@ -66,11 +66,17 @@ struct CalibrationConfig {
     // A setting replaces the one in hand only if it gains more than this (of the objective
     // per left-out tap). Tried at 0.1 on the development slabs: no better on the whole.
     double min_gain = 1e-9;
+    // Once the setting is chosen, each sensor is weighed by its own cross-validated
+    // reliability (LocalizerConfig::sensor_weight); off: the sensors' median (seed 6.3).
+    // On the development slabs (seeds 1-3) line exact 90.8 -> 92.5%, tile 85.2 -> 86.7%,
+    // steps beside the area on their edge line 62 -> 70%.
+    bool weigh_sensors = true;
 };
 
 // Which settings the user fixed (they are kept as given).
 struct CalibrationFixed {
     bool band = false, lag = false, window = false, whiten = false, estimator = false, outside = false;
+    bool sensor_weight = false;  // the given LocalizerConfig::sensor_weight kept (empty: the median)
 };
 
 struct CalibrationFigures {

@@ -18,7 +18,8 @@
 // the best tile of all by that sum is an interior one: then the step is a weak one
 // inside (a soft shoe between corners) and keeps its main-band tile.
 //
-// The four estimators of seed 6.3 (the sensors are always combined with the median):
+// The four estimators of seed 6.3 (the sensors combined with the median, or, where the
+// calibration has weighed them, by a weighted mean: see sensor_weight):
 //   median-of-corner-means    median over sensors of the mean over the tile's corners
 //                             (the seed's Figure 6.5)
 //   median-of-corner-medians  median over sensors of the median over the corners
@@ -78,6 +79,12 @@ struct LocalizerConfig {
     // pavement it does not help (tile exact 78-85% against 85-88% without), so off.
     double whiten_hz = 0.0;
     Estimator estimator = Estimator::median_of_corner_means;
+    // Empty: every estimator combines the sensors by the median (seed 6.3). One weight per
+    // sensor (>= 0, not all 0): by their weighted mean instead. The calibration sets them
+    // to each sensor's own cross-validated reliability (the share of left-out corners it
+    // alone puts on a tile with the corner): a sensor near a node line or a joint, which
+    // tells little, then counts less, and the rest are averaged rather than just ranked.
+    std::vector<double> sensor_weight;
     // Each step window's channels made zero-mean before correlating (the footprints' are):
     // a DC offset (ADC counts on a bias) leaks into the band through the window's edges,
     // and a bias of 2000 counts under a step of 10 would swamp it.
@@ -114,7 +121,8 @@ const char* validate(const LocalizerConfig& c, double rate_hz);
 
 // One tile's score by an estimator from s[i * 4 + j], sensor i's NCC with the tile's
 // corner j (any corner order), for `sensors` sensors (1 to 64); s is used as scratch.
-double tile_score(Estimator e, std::span<double> s, std::size_t sensors);
+// With `weights` (one a sensor) the sensors' median is their weighted mean.
+double tile_score(Estimator e, std::span<double> s, std::size_t sensors, std::span<const double> weights = {});
 
 // The warning level of a line under c.level_by_line (0 past its end).
 int warning_level(const LocalizerConfig& c, int line);
