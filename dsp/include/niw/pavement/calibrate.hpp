@@ -38,10 +38,10 @@ struct CalibrationConfig {
     // The outside threshold: this fraction of the outside_quantile of the left-out corners'
     // best-tile scores (a left-out corner is 0.5-0.6 m from the nearest remaining
     // footprint, like a step that far outside; a step inside is at most half a tile
-    // diagonal from a corner, so it should score above nearly all of them). The median
-    // (0.5) sent 10-15% of the inside steps of the development plates to the edge; 0.1
-    // keeps them, and with the localizer's outside_needs_edge the steps beyond and behind
-    // the area still reach their edge line as often (development slabs, seeds 1-3).
+    // diagonal from a corner). The median (0.5) sends 10-15% of the inside steps of the
+    // development plates below the threshold; the localizer's outside_needs_edge keeps
+    // most of them inside. 0.1 was tried (development slabs, seeds 1-3: line exact +0.7
+    // points, edge line the same) and not taken: docs/pavement.md says why.
     double outside_fraction = 1.0;
     double outside_quantile = 0.5;
     // The objective per left-out tap: its tile right 1, its line right 1, within one line
