@@ -150,13 +150,15 @@ TEST(PavementCalibrate, ASensorThatTellsNothingIsWeighedDown)
     EXPECT_NE(cal.summary().find("sensors weighted"), std::string::npos);
     // Off, or weights given and fixed: the sensors' median, or the weights as given.
     pv::CalibrationConfig off = small_search();
+    off.band_lo_hz = {40.0}, off.band_hi_hz = {400.0}, off.max_lag_s = {0.005};  // the defaults alone: cheaper
+    pv::CalibrationConfig one = off;
     off.weigh_sensors = false;
     EXPECT_TRUE(pv::calibrate(lib, {}, {}, off).localizer.sensor_weight.empty());
     pv::LocalizerConfig mine;
     mine.sensor_weight = {1, 1, 1, 1, 0, 1, 1, 1};
     pv::CalibrationFixed fixed;
     fixed.sensor_weight = true;
-    EXPECT_EQ(pv::calibrate(lib, mine, fixed, small_search()).localizer.sensor_weight, mine.sensor_weight);
+    EXPECT_EQ(pv::calibrate(lib, mine, fixed, one).localizer.sensor_weight, mine.sensor_weight);
 }
 
 TEST(PavementCalibrate, InterpolatedPositionsBeatTheTileCentre)
