@@ -4,15 +4,16 @@
 // then the tour walk is located. Asserted: the inside targets (line exact >= 90%, within
 // one line all, tile exact >= 80%), the interpolated position beating the tile centre,
 // recall, no false steps (the tour has stretches of silence and noise). Outside the area
-// this slab reaches 82% on the nearest edge line (target 90%: not asserted; the figures of
-// every slab, misses included, are in docs/pavement.md). It is the cheapest held-out
-// slab that meets the inside targets; three of the six held-out slabs do not
-// (docs/pavement.md).
+// this tour reaches 9 of 11 on the nearest edge line (target 90%: asserted only as a
+// regression bound). It is the cheapest held-out slab that meets the inside targets;
+// pooled over seeds 1-3, three of the six held-out slabs do not (docs/pavement.md has
+// every slab's figures, misses included).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <string_view>
 #include <vector>
 
 #include "niw/pavement/calibrate.hpp"
@@ -78,7 +79,7 @@ TEST(PavementHeldout, ALobbySlabMeetsTheInsideTargetsCalibratedFromItsLibrary)
         det.pop();
     }
 
-    int inside = 0, line = 0, within = 0, tile = 0, matched = 0;
+    int inside = 0, line = 0, within = 0, tile = 0, matched = 0, out = 0, edge = 0;
     std::vector<double> err, centre;
     std::vector<bool> used(found.size(), false);
     for (const StepTruth& s : tour.steps) {
@@ -87,6 +88,8 @@ TEST(PavementHeldout, ALobbySlabMeetsTheInsideTargetsCalibratedFromItsLibrary)
             if (!used[j] && found[j].t >= s.t_s - 0.02 && found[j].t <= s.t_s + 0.10) used[j] = true, m = &found[j];
         if (!m) continue;
         ++matched;
+        const std::string_view zone = step_zone(area, s.x_m, s.y_m);
+        if (zone == "beyond" || zone == "behind") ++out, edge += m->e.row == s.row;
         if (!s.inside) continue;
         ++inside;
         line += m->e.row == s.row;
@@ -97,8 +100,9 @@ TEST(PavementHeldout, ALobbySlabMeetsTheInsideTargetsCalibratedFromItsLibrary)
     }
     std::sort(err.begin(), err.end());
     std::sort(centre.begin(), centre.end());
-    std::printf("c10-modal-lobby: %d inside: line %d, within one %d, tile %d; position median %.1f cm (centre %.1f cm)\n", inside,
-                line, within, tile, 100 * err[err.size() / 2], 100 * centre[centre.size() / 2]);
+    std::printf("c10-modal-lobby: %d inside: line %d, within one %d, tile %d; position median %.1f cm (centre %.1f cm); "
+                "beyond or behind %d, on the nearest edge line %d\n",
+                inside, line, within, tile, 100 * err[err.size() / 2], 100 * centre[centre.size() / 2], out, edge);
     EXPECT_EQ(matched, static_cast<int>(tour.steps.size())) << "recall";
     EXPECT_EQ(std::count(used.begin(), used.end(), false), 0) << "false steps";
     ASSERT_GE(inside, 15);
@@ -106,4 +110,9 @@ TEST(PavementHeldout, ALobbySlabMeetsTheInsideTargetsCalibratedFromItsLibrary)
     EXPECT_EQ(within, inside);
     EXPECT_GE(tile, 0.8 * inside);
     EXPECT_LT(err[err.size() / 2], centre[centre.size() / 2]);
+    // Beyond and behind the area: 9 of 11 on the nearest edge line on this tour (the
+    // target, 90%, is not met here; pooled over seeds 1-3 the slab reaches 91.7%,
+    // docs/pavement.md). A regression bound at what is reached, not the target.
+    EXPECT_GE(out, 10);
+    EXPECT_GE(edge, out - 2);
 }
