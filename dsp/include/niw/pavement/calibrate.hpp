@@ -35,10 +35,15 @@ struct CalibrationConfig {
     std::vector<double> window_scale = {0.5, 1.0};
     double max_window_s = 0.6;  // longer windows would carry the next step (~0.57 s at 105/min)
     std::vector<double> whiten_hz = {0.0, 20.0, 60.0};
-    // The outside threshold: this fraction of the median best-tile score of the left-out
-    // corners (a left-out corner is 0.5-0.6 m from the nearest remaining footprint, like a
-    // step that far outside; a step inside is at most half a tile diagonal from a corner).
+    // The outside threshold: this fraction of the outside_quantile of the left-out corners'
+    // best-tile scores (a left-out corner is 0.5-0.6 m from the nearest remaining
+    // footprint, like a step that far outside; a step inside is at most half a tile
+    // diagonal from a corner). The median (0.5) sends 10-15% of the inside steps of the
+    // development plates below the threshold; the localizer's outside_needs_edge keeps
+    // most of them inside. 0.1 was tried (development slabs, seeds 1-3: line exact +0.7
+    // points, edge line the same) and not taken: docs/pavement.md says why.
     double outside_fraction = 1.0;
+    double outside_quantile = 0.5;
     // The objective per left-out tap: its tile right 1, its line right 1, within one line
     // 0.5, plus margin_weight x the margin (best right tile - best wrong tile) / best ...
     double margin_weight = 0.25;
@@ -61,11 +66,17 @@ struct CalibrationConfig {
     // A setting replaces the one in hand only if it gains more than this (of the objective
     // per left-out tap). Tried at 0.1 on the development slabs: no better on the whole.
     double min_gain = 1e-9;
+    // Once the setting is chosen, each sensor is weighed by its own cross-validated
+    // reliability (LocalizerConfig::sensor_weight); off: the sensors' median (seed 6.3).
+    // On the development slabs (seeds 1-3) line exact 90.8 -> 92.5%, tile 85.2 -> 86.7%,
+    // steps beside the area on their edge line 62 -> 70%.
+    bool weigh_sensors = true;
 };
 
 // Which settings the user fixed (they are kept as given).
 struct CalibrationFixed {
     bool band = false, lag = false, window = false, whiten = false, estimator = false, outside = false;
+    bool sensor_weight = false;  // the given LocalizerConfig::sensor_weight kept (empty: the median)
 };
 
 struct CalibrationFigures {
@@ -73,6 +84,7 @@ struct CalibrationFigures {
     double tile = 0.0, line = 0.0, within_one = 0.0;  // fractions
     double objective = 0.0;
     double median_best = 0.0;          // median best-tile score
+    double low_best = 0.0;             // its outside_quantile
     double median_error_m = 0.0;       // median error of the interpolated position
 };
 
