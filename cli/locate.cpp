@@ -72,7 +72,9 @@ was chosen and the cross-validated figures. An option given below fixes that set
                       sensors of the mean over the tile's corners; also median-of-means),
                       median-of-corner-medians, mean-of-sensor-medians (the mean over
                       corners of the median over sensors; also mean-of-medians),
-                      median-of-sensor-medians
+                      median-of-sensor-medians. A calibrated library weighs its
+                      sensors by their own reliability and combines them by that
+                      weighted mean instead of the median ("sensors weighted")
   --truth STEPS.csv   true steps (t,x,y first; more columns ignored: `niw sim pavement
                       --truth` writes them): print to stderr, for each of the four
                       estimators, inside the area the line exact, within one line and tile

@@ -26,10 +26,10 @@ namespace {
 
 namespace pv = niw::pavement;
 
-// Raise whenever the calibration (dsp/src/pavement/calibrate.cpp) would choose otherwise
-// for the same library and options: older entries then miss. The sizes of the
-// configuration structs also enter the key, so that a setting added to one misses too.
-constexpr int kCalibrationVersion = 1;
+// The calibration's version (niw/pavement/calibrate.hpp) enters the key: an entry written
+// by a calibration that chose otherwise misses. The sizes of the configuration structs
+// also enter it, so that a setting added to one misses too.
+constexpr int kCalibrationVersion = pv::kCalibrationVersion;
 
 struct Hash {
     std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a, 64 bits

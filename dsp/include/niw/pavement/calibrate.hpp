@@ -21,6 +21,11 @@
 
 namespace niw::pavement {
 
+// Raised whenever calibrate() would choose otherwise for the same library and options
+// (kept calibrations, such as niw locate's cache, are keyed by it). 2: sensors weighed by
+// their cross-validated reliability.
+inline constexpr int kCalibrationVersion = 2;
+
 struct CalibrationConfig {
     // Candidate band edges, Hz (those at or above 0.45 x rate are dropped); a band needs
     // hi >= min_band_ratio x lo.
