@@ -24,6 +24,25 @@ inline void st(float* p, V v)
     __builtin_memcpy(p, &v, sizeof(V));
 }
 
+// One sample through N stages: the sample at *a in, each stage's output (the warped delay
+// line's next tap) weighed by its tap into *y; the stage states zz move one sample on.
+template <std::size_t N, class V, class C>
+__attribute__((always_inline)) inline void chain_sample(V* zz, const V* cc, C lam, float* a, float* y)
+{
+    V x = ld<V>(a);
+    V acc = ld<V>(y);
+#pragma GCC unroll 16
+    for (std::size_t j = 0; j < N; ++j) {
+        const V v = zz[j] + lam * (zz[j + 1] - x);
+        zz[j] = x;
+        x = v;
+        acc += cc[j] * v;
+    }
+    zz[N] = x;
+    st(a, x);
+    st(y, acc);
+}
+
 // N stages k .. k+N-1 of the chain in one pass over the chunk, with steady taps: the
 // chunk is read and written once instead of N times, and the N recursions overlap. Each
 // stage's arithmetic, and the order of the additions into y, is that of N single passes,
@@ -41,20 +60,7 @@ inline void fused_stages(std::size_t k, std::size_t K, std::size_t m, C lam, flo
     for (std::size_t j = 0; j <= N; ++j) zz[j] = ld<V>(z + (k - 1 + j) * stride + g);
 #pragma GCC unroll 16
     for (std::size_t j = 0; j < N; ++j) cc[j] = ld<V>(cur + (k + j) * stride + g);
-    for (std::size_t i = 0; i < m; ++i) {
-        V x = ld<V>(a + i * stride + g);
-        V acc = ld<V>(y + i * stride + g);
-#pragma GCC unroll 16
-        for (std::size_t j = 0; j < N; ++j) {
-            const V v = zz[j] + lam * (zz[j + 1] - x);
-            zz[j] = x;
-            x = v;
-            acc += cc[j] * v;
-        }
-        zz[N] = x;
-        st(a + i * stride + g, x);
-        st(y + i * stride + g, acc);
-    }
+    for (std::size_t i = 0; i < m; ++i) chain_sample<N>(zz, cc, lam, a + i * stride + g, y + i * stride + g);
 #pragma GCC unroll 16
     for (std::size_t j = 0; j < N; ++j) st(z + (k - 1 + j) * stride + g, zz[j]);
     if (k + N - 1 == K - 1) st(z + (k + N - 1) * stride + g, zz[N]);
@@ -78,20 +84,7 @@ inline void fused_ramp_stages(std::size_t k, std::size_t K, const std::size_t* s
         const V h = ld<V>(hold + s * stride + g);
 #pragma GCC unroll 16
         for (std::size_t j = 0; j < N; ++j) cc[j] = ld<V>(tg + (k + j) * stride + g) + ld<V>(df + (k + j) * stride + g) * h;
-        for (const std::size_t e = seg_end[s]; i < e; ++i) {
-            V x = ld<V>(a + i * stride + g);
-            V acc = ld<V>(y + i * stride + g);
-#pragma GCC unroll 16
-            for (std::size_t j = 0; j < N; ++j) {
-                const V v = zz[j] + lam * (zz[j + 1] - x);
-                zz[j] = x;
-                x = v;
-                acc += cc[j] * v;
-            }
-            zz[N] = x;
-            st(a + i * stride + g, x);
-            st(y + i * stride + g, acc);
-        }
+        for (const std::size_t e = seg_end[s]; i < e; ++i) chain_sample<N>(zz, cc, lam, a + i * stride + g, y + i * stride + g);
     }
 #pragma GCC unroll 16
     for (std::size_t j = 0; j < N; ++j) st(z + (k - 1 + j) * stride + g, zz[j]);
