@@ -70,7 +70,8 @@ void localizer_fields(pv::LocalizerConfig& c, F&& f)
     f("oversample", c.oversample), f("interpolate", c.interpolate), f("signed_peak", c.signed_peak), f("whiten_hz", c.whiten_hz);
     f("estimator", c.estimator), f("remove_dc", c.remove_dc), f("outside_below", c.outside_below);
     f("outside_band_lo_hz", c.outside_band_lo_hz), f("outside_band_hi_hz", c.outside_band_hi_hz);
-    f("outside_weight", c.outside_weight), f("interpolate_position", c.interpolate_position);
+    f("outside_weight", c.outside_weight), f("outside_needs_edge", c.outside_needs_edge);
+    f("interpolate_position", c.interpolate_position), f("sensor_weight", c.sensor_weight);
     // Not level_by_line: the calibration never reads it, and a hit keeps the run's own.
 }
 template <class F>
@@ -79,7 +80,8 @@ void figure_fields(const char* p, pv::CalibrationFigures& g, F&& f)
     const std::string s(p);
     f((s + "queries").c_str(), g.queries), f((s + "tile").c_str(), g.tile), f((s + "line").c_str(), g.line);
     f((s + "within_one").c_str(), g.within_one), f((s + "objective").c_str(), g.objective);
-    f((s + "median_best").c_str(), g.median_best), f((s + "median_error_m").c_str(), g.median_error_m);
+    f((s + "median_best").c_str(), g.median_best), f((s + "low_best").c_str(), g.low_best);
+    f((s + "median_error_m").c_str(), g.median_error_m);
 }
 template <class F>
 void calibration_config_fields(pv::CalibrationConfig& c, F&& f)
@@ -89,6 +91,7 @@ void calibration_config_fields(pv::CalibrationConfig& c, F&& f)
     f("max_window_s", c.max_window_s), f("cand_whiten_hz", c.whiten_hz), f("outside_fraction", c.outside_fraction);
     f("margin_weight", c.margin_weight), f("position_weight", c.position_weight), f("sharpness_weight", c.sharpness_weight);
     f("estimator_gain", c.estimator_gain), f("soft_query_hz", c.soft_query_hz), f("min_gain", c.min_gain);
+    f("outside_quantile", c.outside_quantile), f("weigh_sensors", c.weigh_sensors);
 }
 
 // name value lines out.
@@ -130,6 +133,20 @@ struct Reader {
     {
         if (const std::string* s = find(n)) ok = ok && (*s == "0" || *s == "1"), v = *s == "1";
     }
+    void operator()(const char* n, std::vector<double>& v)
+    {
+        const std::string* s = find(n);
+        if (!s) return;
+        v.clear();
+        std::string_view rest(*s);
+        while (ok && !rest.empty()) {
+            const std::size_t sp = rest.find(' ');
+            double x = 0.0;
+            ok = io::parse_double(std::string(rest.substr(0, sp)), x) && std::isfinite(x);
+            v.push_back(x);
+            rest = sp == std::string_view::npos ? std::string_view() : rest.substr(sp + 1);
+        }
+    }
     void operator()(const char* n, pv::Estimator& v)
     {
         if (const std::string* s = find(n)) {
@@ -167,7 +184,8 @@ Key make_key(const pv::FootprintLibrary& lib, const std::string& library_dir, pv
     localizer_fields(base, w);
     pv::CalibrationConfig cc;
     calibration_config_fields(cc, w);
-    w("fixed", std::vector<int>{fixed.band, fixed.lag, fixed.window, fixed.whiten, fixed.estimator, fixed.outside});
+    w("fixed", std::vector<int>{fixed.band, fixed.lag, fixed.window, fixed.whiten, fixed.estimator, fixed.outside,
+                                fixed.sensor_weight});
     h.add(w.text);
     // The library's contents, byte for byte: footprints.csv and each file in its order.
     std::string bytes, error;

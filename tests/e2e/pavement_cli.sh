@@ -168,7 +168,7 @@ def figures(path):
     return [float(v) for v in m.groups()] + [float(re.search(r'recall ([0-9.]+)%', t).group(1))]
 a, b = figures('$work/table16.txt'), figures('$work/native16.txt')
 print('    line exact, within one line, tile exact, recall: resampled %s, simulated at 16 kHz %s' % (a, b))
-step = 100.0 / 18
+step = 100.0 / 18 + 0.05  # one step of 18, and the 0.1% the figures are printed to
 sys.exit(0 if a[0] >= b[0] - step and a[2] >= b[2] - step and a[1] >= 100 and a[3] >= 98 else 1)"
 
 for e in median-of-means mean-of-medians median-of-corner-medians median-of-sensor-medians; do
