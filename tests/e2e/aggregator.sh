@@ -8,6 +8,7 @@
 # aggregator are counted, never crash it, and the stream goes on; with motion capture
 # markers arriving too, [niw/fuse] gives each foot fused from both.
 # niw-test: exclusive (fixed ports, the JACK server or a real-time stream: run beside no other such test)
+# niw-test: alone
 set -u
 . "$(dirname "$0")/lib/common.sh"
 py=/usr/bin/python3

@@ -14,6 +14,7 @@
 # id and back (ids persist when a foot walks from one half onto the other), and every foot
 # standing on both halves (tiles loaded on each side) is ONE contact.
 # niw-test: exclusive (fixed ports, the JACK server or a real-time stream: run beside no other such test)
+# niw-test: alone
 set -u
 . "$(dirname "$0")/lib/common.sh"
 py=/usr/bin/python3

@@ -6,6 +6,7 @@
 # second, no NaN or infinity reaches a client, and the walk goes on: every good frame
 # is served.
 # niw-test: exclusive (fixed ports, the JACK server or a real-time stream: run beside no other such test)
+# niw-test: alone
 set -u
 . "$(dirname "$0")/lib/common.sh"
 py=/usr/bin/python3

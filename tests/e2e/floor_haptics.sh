@@ -15,6 +15,7 @@
 #   - opening the patch prints no line twice (the load table: one line), and nothing
 #     printed an error.
 # niw-test: exclusive (fixed ports, the JACK server or a real-time stream: run beside no other such test)
+# niw-test: alone
 set -u
 . "$(dirname "$0")/lib/common.sh"
 py=/usr/bin/python3

@@ -7,6 +7,7 @@
 # centroids, ids with its stances; then a 1 kHz stream is held for 10 s and every frame is
 # counted.
 # niw-test: exclusive (fixed ports, the JACK server or a real-time stream: run beside no other such test)
+# niw-test: alone
 set -u
 . "$(dirname "$0")/lib/common.sh"
 py=/usr/bin/python3

@@ -7,6 +7,7 @@
 # switched live to magic-tape: walking past the tape pans east; a bad paradigm is refused
 # with one line and the stream goes on.
 # niw-test: exclusive (fixed ports, the JACK server or a real-time stream: run beside no other such test)
+# niw-test: alone
 set -u
 . "$(dirname "$0")/lib/common.sh"
 py=/usr/bin/python3
