@@ -15,6 +15,7 @@
 #include "niw/pavement/library.hpp"
 #include "niw/pavement/localizer.hpp"
 #include "niw/sim/pavement_slab.hpp"
+#include "pavement_taps.hpp"
 #include "niw/sim/pavement_walk.hpp"
 
 using namespace niw::sim;
@@ -44,16 +45,7 @@ const PavementSlab& slab()
 
 std::shared_ptr<const pv::FootprintLibrary> grid_library()
 {
-    std::vector<pv::FootprintRecording> taps;
-    std::uint64_t stream = 1;
-    for (const Tap& t : corner_taps(kArea, {}, 1)) {
-        pv::FootprintRecording r;
-        r.file = "corner";
-        r.row = t.row, r.col = t.col;
-        r.x_m = kArea.corner(t.row, t.col).x_m, r.y_m = kArea.corner(t.row, t.col).y_m;
-        r.samples = render(slab(), std::span<const Strike>(&t.strike, 1), 1.0, {}, 1, stream++);
-        taps.push_back(std::move(r));
-    }
+    auto taps = niw::test::corner_recordings(kArea, slab());
     return pv::FootprintLibrary::from_recordings(kRate, 8, std::move(taps));
 }
 
@@ -125,16 +117,7 @@ TEST(PavementCalibrate, ASensorThatTellsNothingIsWeighedDown)
     // Sensor 4 made useless: every tap's channel 4 is corner 0's, so it correlates alike
     // with every footprint. The calibration weighs each sensor by the share of left-out
     // corners it alone puts on a tile with the corner: that one must count far less.
-    std::vector<pv::FootprintRecording> taps;
-    std::uint64_t stream = 1;
-    for (const Tap& t : corner_taps(kArea, {}, 1)) {
-        pv::FootprintRecording r;
-        r.file = "corner";
-        r.row = t.row, r.col = t.col;
-        r.x_m = kArea.corner(t.row, t.col).x_m, r.y_m = kArea.corner(t.row, t.col).y_m;
-        r.samples = render(slab(), std::span<const Strike>(&t.strike, 1), 1.0, {}, 1, stream++);
-        taps.push_back(std::move(r));
-    }
+    auto taps = niw::test::corner_recordings(kArea, slab());
     for (std::size_t k = 1; k < taps.size(); ++k)
         for (std::size_t f = 0; f * 8 < taps[k].samples.size(); ++f) taps[k].samples[f * 8 + 4] = taps[0].samples[f * 8 + 4];
     const auto lib = pv::FootprintLibrary::from_recordings(kRate, 8, std::move(taps));

@@ -15,6 +15,7 @@
 #include "niw/pavement/localizer.hpp"
 #include "niw/sim/pavement_slab.hpp"
 #include "niw/sim/pavement_walk.hpp"
+#include "pavement_taps.hpp"
 
 using namespace niw::sim;
 
@@ -123,16 +124,7 @@ TEST(PavementSim, StepsOutsideTheAreaLandOnTheNearestEdgeLine)
     // single steps just outside: beyond the boundary, beside the area, behind line 6.
     const auto sensors = seed_sensors(kArea);
     const PavementSlab slab({}, sensors, kRate);
-    std::vector<niw::pavement::FootprintRecording> taps;
-    std::uint64_t stream = 1;
-    for (const Tap& t : corner_taps(kArea, {}, 1)) {
-        niw::pavement::FootprintRecording r;
-        r.file = "corner";
-        r.row = t.row, r.col = t.col;
-        r.x_m = kArea.corner(t.row, t.col).x_m, r.y_m = kArea.corner(t.row, t.col).y_m;
-        r.samples = render(slab, std::span<const Strike>(&t.strike, 1), 1.0, {}, 1, stream++);
-        taps.push_back(std::move(r));
-    }
+    auto taps = niw::test::corner_recordings(kArea, slab);
     const auto lib = niw::pavement::FootprintLibrary::from_recordings(kRate, 8, std::move(taps));
     niw::pavement::Localizer loc(lib);
     const Point2 outside[] = {{0.3, -0.25}, {1.2, -0.3}, {2.2, -0.2}, {-0.25, 0.75}, {2.75, 1.25}, {-0.2, 2.25}, {1.0, 3.25}};
@@ -165,16 +157,7 @@ TEST(PavementSim, AWalkMeetsTheTargetsInsideAndOutsideTheArea)
     // walk; 82.5% before the outside band), every step beyond the boundary on line 1.
     const auto sensors = seed_sensors(kArea);
     const PavementSlab slab({}, sensors, kRate);
-    std::vector<niw::pavement::FootprintRecording> taps;
-    std::uint64_t stream = 1;
-    for (const Tap& t : corner_taps(kArea, {}, 1)) {
-        niw::pavement::FootprintRecording r;
-        r.file = "corner";
-        r.row = t.row, r.col = t.col;
-        r.x_m = kArea.corner(t.row, t.col).x_m, r.y_m = kArea.corner(t.row, t.col).y_m;
-        r.samples = render(slab, std::span<const Strike>(&t.strike, 1), 1.0, {}, 1, stream++);
-        taps.push_back(std::move(r));
-    }
+    auto taps = niw::test::corner_recordings(kArea, slab);
     const auto lib = niw::pavement::FootprintLibrary::from_recordings(kRate, 8, std::move(taps));
     WalkParams w;
     w.steps = 150;
@@ -262,16 +245,7 @@ TEST(PavementSim, AWeakStepInsideKeepsItsTileUnlessAnEdgeTileIsBestWithTheLowBan
     // still be outside on line 1. Without the guard the interior steps all go to the edge.
     const auto sensors = seed_sensors(kArea);
     const PavementSlab slab({}, sensors, kRate);
-    std::vector<niw::pavement::FootprintRecording> taps;
-    std::uint64_t stream = 1;
-    for (const Tap& t : corner_taps(kArea, {}, 1)) {
-        niw::pavement::FootprintRecording r;
-        r.file = "corner";
-        r.row = t.row, r.col = t.col;
-        r.x_m = kArea.corner(t.row, t.col).x_m, r.y_m = kArea.corner(t.row, t.col).y_m;
-        r.samples = render(slab, std::span<const Strike>(&t.strike, 1), 1.0, {}, 1, stream++);
-        taps.push_back(std::move(r));
-    }
+    auto taps = niw::test::corner_recordings(kArea, slab);
     const auto lib = niw::pavement::FootprintLibrary::from_recordings(kRate, 8, std::move(taps));
     niw::pavement::LocalizerConfig weak, unguarded, plain;
     weak.outside_below = unguarded.outside_below = 1.0;
